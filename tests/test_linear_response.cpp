@@ -10,6 +10,7 @@
 #include "gustmc/error.hpp"
 #include "gustmc/kernels/lti_kernel.hpp"
 #include "gustmc/linear_response.hpp"
+#include "gustmc/rigid_aircraft.hpp"
 
 using namespace gustmc;
 
@@ -112,4 +113,24 @@ TEST(LinearResponse, RejectsBadModels) {
   wrong.B.pop_back();
   EXPECT_THROW(wrong.validate(), Error);
   EXPECT_THROW(ContinuousStateSpace::from_transfer_function({1, 2, 3}, {1, 2}, "w", "y"), Error);
+}
+
+// The modal evaluation of H(j omega) agrees with the LU solve to rounding on the example airplane
+// (4 states, complex short-period pair, two real Kussner lags), and a defective A (a double pole
+// with one eigenvector) falls back to the LU path.
+TEST(LinearResponse, ModalFrequencyResponseMatchesLuSolve) {
+  const ContinuousStateSpace sys = plunge_pitch_gust_model(RigidAircraft::boeing_747_condition_5(),
+                                                           500.0, isa_density_slug_ft3(5000.0));
+  const FrequencyResponse H(sys);
+  EXPECT_TRUE(H.modal());
+  for (int out = 0; out < 2; ++out)
+    for (double w = 1e-3; w < 1e3; w *= 1.37) {
+      const std::complex<double> a = H(out, 0, w), b = sys.frequency_response(out, 0, w);
+      EXPECT_LE(std::abs(a - b), 1e-11 * std::abs(b) + 1e-300) << out << " " << w;
+    }
+  ContinuousStateSpace jordan = ContinuousStateSpace::from_transfer_function({1.0}, {1.0, 2.0, 1.0}, "w", "y");
+  const FrequencyResponse J(jordan);
+  EXPECT_FALSE(J.modal());
+  for (double w : {0.0, 0.5, 1.0, 10.0})
+    EXPECT_NEAR(std::abs(J(0, 0, w)), 1.0 / (1.0 + w * w), 1e-14);
 }

@@ -15,6 +15,7 @@ void on_run(CLI::App* sub, std::function<int()> action) { actions()[sub] = std::
 void register_commands(CLI::App& app) {
   add_spectrum_command(app);
   add_run_command(app);
+  add_analyze_command(app);
 }
 
 int run_selected(CLI::App& app) {

@@ -13,5 +13,6 @@ int run_selected(CLI::App& app);
 // One per subcommand (engine/cli/<name>_command.cpp).
 void add_spectrum_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_analyze_command(CLI::App& app);
 
 }  // namespace gustmc::cli

@@ -37,7 +37,10 @@ void autocovariance_fft(const std::vector<double>& x, std::size_t max_lag,
 }  // namespace
 
 ComponentStatistics::ComponentStatistics(Component c, StatisticsOptions options)
-    : component_(c),
+    : ComponentStatistics(std::string(component_name(c)), std::move(options)) {}
+
+ComponentStatistics::ComponentStatistics(std::string name, StatisticsOptions options)
+    : name_(std::move(name)),
       opt_(std::move(options)),
       welch_(opt_.welch_segment ? opt_.welch_segment : 8, opt_.dx),
       acov_sum_(opt_.max_lag ? opt_.max_lag + 1 : 0, 0.0),

@@ -2,6 +2,7 @@
 #include "gustmc/linear_response.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -64,6 +65,43 @@ std::complex<double> ContinuousStateSpace::frequency_response(int out, int in,
       std::complex<double>(0.0, omega_rad_s) * Eigen::MatrixXcd::Identity(n_states, n_states) - Ac;
   const std::complex<double> h = c * M.partialPivLu().solve(b);
   return h + D[static_cast<std::size_t>(out * n_inputs + in)];
+}
+
+FrequencyResponse::FrequencyResponse(const ContinuousStateSpace& sys) : sys_(sys) {
+  sys_.validate();
+  const int n = sys_.n_states, m = sys_.n_inputs, p = sys_.n_outputs;
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(
+      as_matrix(sys_.A, n, n).cast<std::complex<double>>());
+  if (es.info() != Eigen::Success) return;
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  const Eigen::FullPivLU<Eigen::MatrixXcd> lu(V);
+  // Condition of V (1-norm estimate through the inverse): above 1e8 the modal sum loses more
+  // than ~8 digits to cancellation; the LU path is exact to rounding.
+  if (!lu.isInvertible()) return;
+  const Eigen::MatrixXcd Vinv = lu.inverse();
+  const double cond = V.cwiseAbs().colwise().sum().maxCoeff() * Vinv.cwiseAbs().colwise().sum().maxCoeff();
+  if (!(cond < 1e8)) return;
+  const Eigen::MatrixXcd CV = as_matrix(sys_.C, p, n).cast<std::complex<double>>() * V;
+  const Eigen::MatrixXcd VB = Vinv * as_matrix(sys_.B, n, m).cast<std::complex<double>>();
+  lambda_.resize(std::size_t(n));
+  cv_.resize(std::size_t(p * n));
+  vb_.resize(std::size_t(n * m));
+  for (int k = 0; k < n; ++k) lambda_[std::size_t(k)] = es.eigenvalues()[k];
+  for (int i = 0; i < p; ++i)
+    for (int k = 0; k < n; ++k) cv_[std::size_t(i * n + k)] = CV(i, k);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < m; ++j) vb_[std::size_t(k * m + j)] = VB(k, j);
+  modal_ = true;
+}
+
+std::complex<double> FrequencyResponse::operator()(int out, int in, double omega_rad_s) const {
+  if (!modal_) return sys_.frequency_response(out, in, omega_rad_s);
+  const int n = sys_.n_states, m = sys_.n_inputs;
+  const std::complex<double> jw(0.0, omega_rad_s);
+  std::complex<double> h = sys_.D[std::size_t(out * m + in)];
+  for (int k = 0; k < n; ++k)
+    h += cv_[std::size_t(out * n + k)] * vb_[std::size_t(k * m + in)] / (jw - lambda_[std::size_t(k)]);
+  return h;
 }
 
 ContinuousStateSpace ContinuousStateSpace::from_transfer_function(const std::vector<double>& num,

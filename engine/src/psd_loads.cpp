@@ -19,12 +19,13 @@ PsdResponse psd_response(const ContinuousStateSpace& sys, int out, const std::ve
   require(std::isfinite(omega_max) && omega_max > 0, "loads.omega_max_rad_s", omega_max,
           "(0, inf) rad/s");
   require(std::isfinite(sigma_ref) && sigma_ref > 0, "loads.sigma_ref", sigma_ref, "(0, inf)");
+  const FrequencyResponse H(sys);
   double m0 = 0, m2 = 0;
   for (const GustInput& g : gusts) {
     require(g.input_index >= 0 && g.input_index < sys.n_inputs, "loads.input", g.input_index,
             "a column of B");
     auto h2phi = [&](double w) {
-      return std::norm(sys.frequency_response(out, g.input_index, w)) * g.spectrum.temporal_psd(w, V);
+      return std::norm(H(out, g.input_index, w)) * g.spectrum.temporal_psd(w, V);
     };
     // Integrate over decades of omega: the integrand has structure at V/L, the response modes and
     // omega_max; 1e-13 relative tolerance per decade.

@@ -104,6 +104,44 @@ const std::vector<ConfigKey> kKeys = {
     {"output.deflate_level", K::integer, "1", "deflate level 1 ... 9"},
     {"output.shuffle", K::boolean, "false", "byte shuffle before deflate"},
     {"output.fsync", K::boolean, "true", "fsync the file before renaming it into place"},
+    {"output.store", K::string, "\"histories\"",
+     "histories (every realization, plus /analysis) | statistics (only the in-situ /analysis "
+     "results and the first output.keep_histories realizations)"},
+    {"output.keep_histories", K::integer, "0",
+     "store = statistics: realizations whose histories are kept, 0 ... run.realizations"},
+
+    {"analysis.enabled", K::boolean, "true",
+     "in-situ statistics, exceedance and loads analysis into /analysis (gustmc analyze does the "
+     "same from a stored file)"},
+    {"analysis.levels_sigma", K::number_list, "[0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0]",
+     "exceedance levels in multiples of each channel's target sigma, each 0 ... 20"},
+    {"analysis.welch_segment", K::integer, "1024",
+     "Welch PSD segment [samples], even, 8 ... samples (Hann window, 50 % overlap)"},
+    {"analysis.max_lag", K::integer, "256", "autocovariance lags [samples], 0 ... samples - 1"},
+    {"analysis.flight_length_ft", K::number, "0.0",
+     "flight length for P(level exceeded in a flight) [ft]; 0 = the record length"},
+
+    {"loads.model", K::string, "\"example-747\"",
+     "linear response run over every realization: none | example-747 (rigid 747 in plunge and "
+     "pitch, NASA CR-2144) | state-space (loads.A ... D) | transfer-function"},
+    {"loads.states", K::integer, "0", "state-space: number of states n, 1 ... 64"},
+    {"loads.A", K::number_list, "", "state-space A (n x n, row-major) [1/s]"},
+    {"loads.B", K::number_list, "", "state-space B (n x m, row-major; m = len(loads.inputs))"},
+    {"loads.C", K::number_list, "", "state-space C (p x n, row-major; p = len(loads.outputs))"},
+    {"loads.D", K::number_list, "", "state-space D (p x m, row-major); default zeros"},
+    {"loads.numerator", K::number_list, "", "transfer-function numerator, highest power of s first"},
+    {"loads.denominator", K::number_list, "", "transfer-function denominator, highest power first"},
+    {"loads.inputs", K::string_list, "[\"w\"]", "gust inputs of the model, among run.components"},
+    {"loads.outputs", K::string_list, "", "output names (state-space, transfer-function)"},
+    {"loads.output_units", K::string_list, "", "output units, one per output"},
+    {"loads.u_sigma_fps", K::number, "0.0",
+     "design gust intensity U_sigma [ft/s TAS] of CS-25.341(b)(3); 0 = from altitude (85 ft/s "
+     "to 24,000 ft, linear to 30 ft/s at 60,000 ft)"},
+    {"loads.design_rate_per_hour", K::number, "2e-5",
+     "exceedance rate of the design load [1/h], (0, N0)"},
+    {"loads.skip_s", K::number, "-1.0",
+     "transient left out of the response statistics [s]; < 0 = 5 / min |Re(eig A)|"},
+    {"loads.store_histories", K::boolean, "true", "write the response histories (/loads/<name>)"},
 };
 
 const ConfigKey* find_key(std::string_view name) {
@@ -131,6 +169,7 @@ std::string kind_name(ConfigKind k) {
     case K::number: return "a number";
     case K::string: return "a string";
     case K::string_list: return "a list of strings";
+    case K::number_list: return "a list of numbers";
   }
   return "?";
 }
@@ -143,7 +182,11 @@ std::string describe(const ConfigValue& v) {
         else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(x);
         else if constexpr (std::is_same_v<T, double>) return format_number(x);
         else if constexpr (std::is_same_v<T, std::string>) return "'" + x + "'";
-        else {
+        else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          std::string s = "[";
+          for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + format_number(x[i]);
+          return s + "]";
+        } else {
           std::string s = "[";
           for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", '" : "'") + x[i] + "'";
           return s + "]";
@@ -173,6 +216,7 @@ ConfigValue coerce(const ConfigKey& key, ConfigValue v) {
   switch (key.kind) {
     case K::boolean:
       if (std::holds_alternative<bool>(v)) return v;
+      if (auto* i = std::get_if<std::int64_t>(&v); i && (*i == 0 || *i == 1)) return *i == 1;
       if (auto* s = std::get_if<std::string>(&v)) {
         if (*s == "true") return true;
         if (*s == "false") return false;
@@ -194,6 +238,15 @@ ConfigValue coerce(const ConfigKey& key, ConfigValue v) {
     case K::string_list:
       if (std::holds_alternative<std::vector<std::string>>(v)) return v;
       if (auto* s = std::get_if<std::string>(&v)) return split_list(*s);
+      if (auto* d = std::get_if<std::vector<double>>(&v); d && d->empty())
+        return std::vector<std::string>{};
+      throw bad();
+    case K::number_list:
+      if (std::holds_alternative<std::vector<double>>(v)) return v;
+      if (auto* l = std::get_if<std::vector<std::string>>(&v); l && l->empty())
+        return std::vector<double>{};
+      if (auto* d = std::get_if<double>(&v)) return std::vector<double>{*d};
+      if (auto* i = std::get_if<std::int64_t>(&v)) return std::vector<double>{double(*i)};
       throw bad();
   }
   throw bad();
@@ -205,10 +258,21 @@ ConfigValue from_node(const toml::node& n, const std::string& key) {
   if (n.is_floating_point()) return *n.value_exact<double>();
   if (auto s = n.value_exact<std::string>()) return *s;
   if (const toml::array* a = n.as_array()) {
+    // A list of strings, or of numbers (matrices are written flat, row-major).
+    if (!a->empty() && (a->front().is_integer() || a->front().is_floating_point())) {
+      std::vector<double> numbers;
+      for (const toml::node& e : *a) {
+        auto d = e.value<double>();
+        if (!d || !(e.is_integer() || e.is_floating_point()))
+          throw Error(Errc::invalid_input, key, "expected a list of numbers");
+        numbers.push_back(*d);
+      }
+      return numbers;
+    }
     std::vector<std::string> items;
     for (const toml::node& e : *a) {
       auto s = e.value_exact<std::string>();
-      if (!s) throw Error(Errc::invalid_input, key, "expected a list of strings");
+      if (!s) throw Error(Errc::invalid_input, key, "expected a list of strings or of numbers");
       items.push_back(*s);
     }
     return items;
@@ -262,7 +326,16 @@ class Reader {
   bool boolean(std::string_view key) const { return std::get<bool>(raw(key)); }
   const std::string& string(std::string_view key) const { return std::get<std::string>(raw(key)); }
   const std::vector<std::string>& list(std::string_view key) const {
-    return std::get<std::vector<std::string>>(raw(key));
+    static const std::vector<std::string> none;
+    return given(key) || !find_key(key)->default_toml.empty()
+               ? std::get<std::vector<std::string>>(raw(key))
+               : none;
+  }
+  const std::vector<double>& numbers(std::string_view key) const {
+    static const std::vector<double> none;
+    return given(key) || !find_key(key)->default_toml.empty()
+               ? std::get<std::vector<double>>(raw(key))
+               : none;
   }
   /// One of several spellings of the same quantity (ft, m, or a time times V); at most one given.
   double pick(std::initializer_list<std::pair<const char*, double>> spellings) const {
@@ -535,16 +608,95 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   o.deflate_level = static_cast<int>(level);
   o.shuffle = r.boolean("output.shuffle");
   o.fsync = r.boolean("output.fsync");
+  o.store = parse_choice<OutputSettings::Store>(
+      "output.store", r.string("output.store"),
+      {{"histories", OutputSettings::Store::histories},
+       {"statistics", OutputSettings::Store::statistics}});
+  o.keep_histories = r.integer("output.keep_histories");
+  require(o.keep_histories >= 0 && o.keep_histories <= c.realizations, "output.keep_histories",
+          static_cast<double>(o.keep_histories), "[0, run.realizations]");
+
+  AnalysisSettings& an = c.analysis;
+  an.enabled = r.boolean("analysis.enabled");
+  if (o.store == OutputSettings::Store::statistics && !an.enabled)
+    throw Error(Errc::invalid_input, "analysis.enabled",
+                "false with output.store = statistics would store nothing");
+  an.levels_sigma = r.numbers("analysis.levels_sigma");
+  for (double y : an.levels_sigma)
+    require(std::isfinite(y) && y >= 0 && y <= 20, "analysis.levels_sigma", y, "[0, 20] sigma");
+  an.welch_segment = r.integer("analysis.welch_segment");
+  if (!r.given("analysis.welch_segment")) {  // short records: the longest power of two that fits
+    while (an.welch_segment > c.samples) an.welch_segment /= 2;
+    if (an.welch_segment < 8) an.welch_segment = 0;  // no PSD
+  } else if (an.enabled) {
+    require(an.welch_segment >= 8 && an.welch_segment % 2 == 0 && an.welch_segment <= c.samples,
+            "analysis.welch_segment", static_cast<double>(an.welch_segment),
+            "even values in [8, samples = " + std::to_string(c.samples) + "]");
+  }
+  an.max_lag = r.integer("analysis.max_lag");
+  if (!r.given("analysis.max_lag")) an.max_lag = std::min<std::int64_t>(an.max_lag, c.samples - 1);
+  require(an.max_lag >= 0 && an.max_lag < c.samples, "analysis.max_lag",
+          static_cast<double>(an.max_lag), "[0, samples - 1]");
+  an.flight_length_ft = r.number("analysis.flight_length_ft");
+  require(std::isfinite(an.flight_length_ft) && an.flight_length_ft >= 0,
+          "analysis.flight_length_ft", an.flight_length_ft, "[0, inf) ft");
+
+  LoadsSettings& ld = c.loads;
+  ld.model = r.string("loads.model");
+  // The built-in example responds to w: without w in the run it is off unless asked for.
+  if (!r.given("loads.model") && !seen.count(Component::w)) ld.model = "none";
+  parse_choice<int>("loads.model", ld.model,
+                    {{"none", 0}, {"example-747", 1}, {"state-space", 2}, {"transfer-function", 3}});
+  const std::int64_t states = r.integer("loads.states");
+  require(states >= 0 && states <= 64, "loads.states", static_cast<double>(states), "[0, 64]");
+  ld.states = states;
+  ld.A = r.numbers("loads.A");
+  ld.B = r.numbers("loads.B");
+  ld.C = r.numbers("loads.C");
+  ld.D = r.numbers("loads.D");
+  ld.numerator = r.numbers("loads.numerator");
+  ld.denominator = r.numbers("loads.denominator");
+  ld.inputs = r.list("loads.inputs");
+  ld.outputs = r.list("loads.outputs");
+  ld.output_units = r.list("loads.output_units");
+  ld.u_sigma_fps = r.number("loads.u_sigma_fps");
+  require(std::isfinite(ld.u_sigma_fps) && ld.u_sigma_fps >= 0, "loads.u_sigma_fps",
+          ld.u_sigma_fps, "[0, inf) ft/s");
+  ld.design_rate_per_hour = r.number("loads.design_rate_per_hour");
+  require(std::isfinite(ld.design_rate_per_hour) && ld.design_rate_per_hour > 0,
+          "loads.design_rate_per_hour", ld.design_rate_per_hour, "(0, inf) per hour");
+  ld.skip_s = r.number("loads.skip_s");
+  require(std::isfinite(ld.skip_s), "loads.skip_s", ld.skip_s, "finite seconds (< 0: automatic)");
+  ld.store_histories = r.boolean("loads.store_histories");
+  if (ld.model != "none")
+    for (const std::string& name : ld.inputs)
+      if (!seen.count(parse_component(name, "loads.inputs")))
+        throw Error(Errc::invalid_input, "loads.inputs",
+                    "'" + name + "' drives the loads model but is not in run.components");
 
   // Provenance: every key that has a value (given or default), under its own name.
   for (const ConfigKey& k : kKeys) {
     if (k.default_toml.empty() && !r.given(k.name)) continue;
     if (k.name == "turbulence.probability" && !in.probability) continue;
+    // A defaulted key whose quantity was given in another spelling (altitude_m, dt_s, ...) is
+    // left out, so that the recorded inputs resolve to the same run again (gustmc analyze).
+    static const std::vector<std::vector<std::string>> spellings = {
+        {"turbulence.altitude_ft", "turbulence.altitude_m"},
+        {"turbulence.airspeed_fps", "turbulence.airspeed_mps"},
+        {"turbulence.wingspan_ft", "turbulence.wingspan_m"},
+        {"run.dx_ft", "run.dx_m", "run.dt_s"},
+        {"run.length_ft", "run.length_m", "run.duration_s"}};
+    bool respelled = false;
+    for (const auto& group : spellings)
+      if (group.front() == k.name && !r.given(k.name))
+        for (const std::string& alt : group) respelled |= alt != k.name && r.given(alt);
+    if (respelled) continue;
     Attribute a{k.name, 0.0};
     std::visit(
         [&](const auto& x) {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, bool>) a.value = std::int64_t{x};
+          else if constexpr (std::is_same_v<T, std::vector<double>>) a.value = x;
           else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
             std::string s;
             for (const auto& e : x) append_item(s, e, ",");

@@ -4,6 +4,7 @@
 // combined in realization order, so the result does not depend on threads or block sizes.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "gustmc/component.hpp"
@@ -22,12 +23,14 @@ struct StatisticsOptions {
 
 class ComponentStatistics {
  public:
+  /// `name` labels the channel (a gust component or a load output).
+  ComponentStatistics(std::string name, StatisticsOptions options);
   ComponentStatistics(Component c, StatisticsOptions options);
 
   /// Realizations [0, count) of a block, in the order they follow the previous blocks.
   void add_block(const float* data, std::int64_t n_samples, std::int64_t ld, std::int64_t count);
 
-  Component component() const noexcept { return component_; }
+  const std::string& name() const noexcept { return name_; }
   std::int64_t realizations() const noexcept { return static_cast<std::int64_t>(sigma_r_.size()); }
   std::int64_t samples_per_realization() const noexcept { return n_used_; }
   /// Moments about zero (the processes are zero-mean by construction): sigma-hat = sqrt(S2/N),
@@ -43,7 +46,7 @@ class ComponentStatistics {
   const LevelCrossingCounter& crossings() const noexcept { return crossings_; }
 
  private:
-  Component component_;
+  std::string name_;
   StatisticsOptions opt_;
   double s1_ = 0, s2_ = 0, s3_ = 0, s4_ = 0;
   std::int64_t n_used_ = 0;

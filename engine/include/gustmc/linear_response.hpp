@@ -31,6 +31,21 @@ struct ContinuousStateSpace {
                                                      const std::string& unit = "");
 };
 
+/// H(j omega) for many frequencies: A is diagonalized once, A = V diag(lambda) V^-1, so that one
+/// evaluation is sum_k (C V)_ik (V^-1 B)_kj / (j omega - lambda_k) + D_ij, O(n) and allocation-free;
+/// when V is ill-conditioned (A defective or nearly so) every evaluation solves with an LU instead.
+class FrequencyResponse {
+ public:
+  explicit FrequencyResponse(const ContinuousStateSpace& sys);
+  std::complex<double> operator()(int out, int in, double omega_rad_s) const;
+  bool modal() const noexcept { return modal_; }
+
+ private:
+  ContinuousStateSpace sys_;
+  bool modal_ = false;
+  std::vector<std::complex<double>> lambda_, cv_, vb_;  ///< n; p x n; n x m
+};
+
 /// How the gust is taken to vary between samples: held (zero-order) or linear (first-order,
 /// "triangle" hold). The first-order hold is exact for piecewise-linear input and second-order
 /// accurate for smooth input; the zero-order hold is exact for steps.

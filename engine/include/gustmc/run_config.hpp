@@ -23,9 +23,10 @@ namespace gustmc {
 
 /// A configuration value as written in TOML (integers and floats are kept apart so that
 /// `run.realizations = 1.5` is rejected instead of truncated).
-using ConfigValue = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>>;
+using ConfigValue = std::variant<bool, std::int64_t, double, std::string, std::vector<std::string>,
+                                 std::vector<double>>;
 
-enum class ConfigKind { boolean, integer, number, string, string_list };
+enum class ConfigKind { boolean, integer, number, string, string_list, number_list };
 
 struct ConfigKey {
   std::string name;           ///< "section.key"
@@ -92,8 +93,36 @@ struct OutputSettings {
   bool shuffle = false;
   bool fsync = true;                 ///< fsync the file and its directory before the rename
   bool force = false;                ///< overwrite an existing output (--force)
+  /// histories: every realization's samples (plus /analysis when enabled); statistics: only the
+  /// in-situ /analysis results and the first `keep_histories` realizations.
+  enum class Store { histories, statistics } store = Store::histories;
+  std::int64_t keep_histories = 0;
 };
 
+/// In-situ / post-hoc analysis (ensemble_analysis.hpp).
+struct AnalysisSettings {
+  bool enabled = true;
+  /// Exceedance levels in multiples of each channel's target sigma.
+  std::vector<double> levels_sigma{0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
+  std::int64_t welch_segment = 1024;  ///< samples per Welch segment (Hann, 50 % overlap)
+  std::int64_t max_lag = 256;         ///< autocovariance lags [samples]
+  double flight_length_ft = 0;        ///< exceedance-within-a-flight length; 0 = the record length
+};
+
+/// The linear aircraft response run over every realization (loads_model.hpp).
+struct LoadsSettings {
+  std::string model = "none";         ///< none | example-747 | state-space | transfer-function
+  std::int64_t states = 0;            ///< state-space: n
+  std::vector<double> A, B, C, D;     ///< state-space, row-major, time in s
+  std::vector<double> numerator, denominator;  ///< transfer-function, highest power first
+  std::vector<std::string> inputs{"w"};        ///< gust components driving the model
+  std::vector<std::string> outputs;            ///< output names (state-space / TF)
+  std::vector<std::string> output_units;
+  double u_sigma_fps = 0;             ///< CS-25.341(b)(3) U_sigma; 0 = from altitude
+  double design_rate_per_hour = 2e-5; ///< the exceedance rate of the design load
+  double skip_s = -1;                 ///< transient left out of the statistics; < 0 = 5 / min|Re lambda|
+  bool store_histories = true;        ///< write the output histories beside the gusts
+};
 /// A resolved, validated run: what the engine needs, with every unit explicit.
 struct RunConfig {
   TurbulenceInput turbulence;
@@ -109,6 +138,8 @@ struct RunConfig {
   std::int64_t block_realizations = 0;  ///< 0 = auto (whole chunks, a few tens of MiB)
   int threads = 0;                   ///< 0 = OpenMP default
   OutputSettings output;
+  AnalysisSettings analysis;
+  LoadsSettings loads;
   /// Every explicitly given or defaulted key with its value, for provenance attributes.
   std::vector<Attribute> inputs;
 };

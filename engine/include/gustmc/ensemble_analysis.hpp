@@ -1,0 +1,132 @@
+// The exceedance and loads analysis of an ensemble, fed block by block in the SoA layout (during
+// generation, as a BlockSink, or from a stored file by `gustmc analyze`): per channel (gust
+// components and the outputs of the loads model) the statistics of component_statistics.hpp,
+// compared with what the spectrum predicts:
+//   - sigma-hat against the spec sigma (MIL-F-8785C) and the generator's own variance (SoS: the
+//     retained power), skewness, kurtosis (Gaussian 3; a K-term SoS has 3 - 3/(2K));
+//   - the Welch PSD against Phi, the autocovariance against R(xi);
+//   - level crossings N(y) against Rice (1944), N(y) = N0 exp(-y^2 / 2 sigma^2) with
+//     N0 = (1/2 pi) (m2/m0)^(1/2) over the band the record holds (the velocity spectra have an
+//     infinite m2: the band is stated), and against the exact rate of a sampled Gaussian sequence,
+//     P(x_k < y <= x_{k+1}) = 2 T(y/sigma, ((1 - rho1)/(1 + rho1))^(1/2)) (Owen's T; rho1 the
+//     correlation of neighbouring samples), which tends to Rice as Dx -> 0;
+//   - record maxima against the Poisson (Rice/Gumbel) law P(max < y) = exp(-N(y) X);
+//   - for the loads model, the PSD method of CS-25.341(b) (sigma_y, A-bar, N0, limit load
+//     1 g +/- U_sigma A-bar, the load exceeded at a given rate) beside the same quantities counted
+//     from the Monte-Carlo response, with 95 % confidence intervals.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gustmc/component_statistics.hpp"
+#include "gustmc/ensemble.hpp"
+#include "gustmc/generator.hpp"
+#include "gustmc/loads_model.hpp"
+#include "gustmc/run_config.hpp"
+
+namespace gustmc {
+
+inline constexpr std::int64_t analysis_format_version = 1;
+
+/// What one channel is compared with. Spatial throughout (Omega rad/ft, xi ft); rates per second
+/// follow with V.
+struct ChannelModel {
+  std::string name, unit;
+  bool is_load = false;
+  double sigma_spec = 0;       ///< sqrt of the spec spectrum's variance (whole band)
+  double sigma_expected = 0;   ///< what the generator is built to produce (SoS: retained power)
+  std::function<double(double)> psd;              ///< one-sided target Phi(Omega)
+  std::function<double(double)> autocorrelation;  ///< R(xi); empty when there is no closed form
+  double band_rad_per_ft = 0;  ///< Rice's band: the SoS band edge, else the Nyquist pi/Dx
+  double m0_band = 0, m2_band = 0;  ///< int_0^band Omega^k Phi, k = 0, 2
+  double rho1 = 0;             ///< correlation of neighbouring samples of the generated process
+  int sos_terms = 0;           ///< K (0: not a sum of sinusoids)
+  double sos_amplitude = 0;    ///< A of each term
+  std::int64_t skip_samples = 0;
+  double n0_rice_per_ft() const;  ///< (1/2 pi) sqrt(m2_band / m0_band)
+};
+
+struct ChannelResult {
+  ChannelModel model;
+  double sigma_hat = 0, mean_hat = 0, skewness = 0, kurtosis = 0;
+  double sigma_ci_lo = 0, sigma_ci_hi = 0;  ///< 95 %, from the spread of per-realization sigma
+  std::vector<double> realization_sigma;
+  std::vector<double> omega, psd_hat, psd_target, psd_dof;
+  double psd_bins_inside_99 = 0;  ///< fraction of bins 1 ... inside the 99 % chi-square band
+  std::vector<double> lag_ft, acov_hat, acov_target;
+  std::vector<double> levels;     ///< y [unit]
+  std::vector<std::int64_t> up, down;
+  std::int64_t intervals = 0;     ///< sum over records of (samples - 1)
+  std::vector<double> rate_up_per_ft, rate_down_per_ft, rate_ci_lo_per_ft, rate_ci_hi_per_ft;
+  std::vector<double> rate_rice_per_ft, rate_discrete_per_ft;
+  std::vector<double> sos_rate_error;  ///< Edgeworth relative error of Gaussian rates for a K-term SoS
+  std::vector<double> record_max, record_min;
+  std::vector<double> p_exceed_hat, p_exceed_pred;  ///< P(max over a record >= y)
+  std::vector<double> p_exceed_flight;              ///< predicted for analysis.flight_length_ft
+  std::vector<std::string> warnings;
+};
+
+/// The PSD method beside Monte Carlo for one output of the loads model.
+struct LoadComparison {
+  std::string output, unit;
+  double psd_sigma = 0, psd_a_bar = 0, psd_n0_per_s = 0, psd_omega_max_rad_s = 0;
+  double psd_limit_increment = 0;  ///< U_sigma A-bar
+  double psd_design_level = 0;     ///< Rice level at design_rate_per_hour
+  double mc_sigma = 0, mc_sigma_lo = 0, mc_sigma_hi = 0;
+  double mc_a_bar = 0, mc_a_bar_lo = 0, mc_a_bar_hi = 0;
+  double mc_n0_per_s = 0, mc_n0_lo = 0, mc_n0_hi = 0;
+  double mc_limit_increment = 0, mc_limit_lo = 0, mc_limit_hi = 0;
+  double mc_design_level = 0, mc_design_lo = 0, mc_design_hi = 0;
+};
+
+struct AnalysisResults {
+  std::int64_t realizations = 0, samples = 0;
+  double dx_ft = 0, airspeed_fps = 0, flight_length_ft = 0;
+  std::string method;
+  std::vector<ChannelResult> channels;
+  std::vector<LoadComparison> loads;
+  std::optional<LoadsModel> loads_model;
+};
+
+/// The channel models of a run: one per gust component, then one per loads output.
+/// `generator_attributes` are the generator's attributes (SoS terms, amplitude, retained power).
+std::vector<ChannelModel> channel_models(const RunConfig& config,
+                                         const std::vector<Attribute>& generator_attributes,
+                                         const std::optional<LoadsModel>& loads);
+
+class EnsembleAnalysis final : public BlockSink {
+ public:
+  EnsembleAnalysis(const RunConfig& config, const std::vector<Component>& components,
+                   const std::vector<Attribute>& generator_attributes,
+                   std::optional<LoadsModel> loads);
+  ~EnsembleAnalysis() override;
+
+  /// Receives the response histories of each block (output i at outputs[i], SoA, ld of the block)
+  /// right after they are computed: the loads histories writer.
+  using LoadsHistorySink = std::function<void(std::int64_t row, std::int64_t count,
+                                              const std::vector<float*>& outputs, std::int64_t ld)>;
+  void set_loads_history_sink(LoadsHistorySink sink) { loads_sink_ = std::move(sink); }
+
+  void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
+  AnalysisResults results() const;
+  const std::optional<LoadsModel>& loads() const noexcept { return loads_; }
+
+ private:
+  RunConfig config_;
+  std::vector<Component> components_;
+  std::vector<ChannelModel> models_;
+  std::vector<ComponentStatistics> stats_;
+  std::optional<LoadsModel> loads_;
+  std::vector<float> load_buffer_;
+  std::int64_t realizations_ = 0;
+  LoadsHistorySink loads_sink_;
+};
+
+/// The short table printed at the end of `gustmc run` and by `gustmc analyze`.
+std::string format_analysis_table(const AnalysisResults& r);
+
+}  // namespace gustmc

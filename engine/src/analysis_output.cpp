@@ -1,0 +1,260 @@
+#include "gustmc/analysis_output.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "gustmc/ensemble.hpp"
+#include "gustmc/error.hpp"
+#include "gustmc/hdf5_output.hpp"
+#include "hdf5_support.hpp"
+
+namespace gustmc {
+namespace {
+
+using h5::Handle;
+
+const std::string kField = "analysis";
+
+
+void put(hid_t obj, const std::string& name, double v) {
+  h5::write_attribute(obj, {name, v}, false, 0, kField);
+}
+void put(hid_t obj, const std::string& name, std::int64_t v) {
+  h5::write_attribute(obj, {name, v}, false, 0, kField);
+}
+void put(hid_t obj, const std::string& name, const std::string& v) {
+  h5::write_attribute(obj, {name, v}, false, 0, kField);
+}
+
+void write_channel(hid_t group, const ChannelResult& c) {
+  const ChannelModel& m = c.model;
+  put(group, "unit", m.unit);
+  put(group, "sigma_hat", c.sigma_hat);
+  put(group, "sigma_ci_lo", c.sigma_ci_lo);
+  put(group, "sigma_ci_hi", c.sigma_ci_hi);
+  put(group, "sigma_generated", m.sigma_expected);
+  put(group, "sigma_spec", m.sigma_spec);
+  put(group, "mean_hat", c.mean_hat);
+  put(group, "skewness", c.skewness);
+  put(group, "kurtosis", c.kurtosis);
+  put(group, "band_rad_per_ft", m.band_rad_per_ft);
+  put(group, "n0_rice_per_ft", m.n0_rice_per_ft());
+  put(group, "rho1", m.rho1);
+  put(group, "skip_samples", m.skip_samples);
+  put(group, "psd_bins_inside_99", c.psd_bins_inside_99);
+  if (m.sos_terms > 0) {
+    put(group, "sos_terms", std::int64_t{m.sos_terms});
+    put(group, "sos_amplitude", m.sos_amplitude);
+    put(group, "sos_tail_bound", m.sos_amplitude * m.sos_terms);
+    put(group, "sos_kurtosis", 3.0 - 1.5 / m.sos_terms);
+  }
+  std::string w;
+  for (const std::string& s : c.warnings) w += (w.empty() ? "" : "\n") + s;
+  put(group, "warnings", w);
+  auto vec = [&](const char* name, const auto& v) { h5::write_vector(group, name, v, kField); };
+  vec("realization_sigma", c.realization_sigma);
+  vec("omega_rad_per_ft", c.omega);
+  vec("psd_hat", c.psd_hat);
+  vec("psd_target", c.psd_target);
+  vec("psd_dof", c.psd_dof);
+  vec("lag_ft", c.lag_ft);
+  vec("acov_hat", c.acov_hat);
+  vec("acov_target", c.acov_target);
+  vec("level", c.levels);
+  vec("up", c.up);
+  vec("down", c.down);
+  vec("rate_up_per_ft", c.rate_up_per_ft);
+  vec("rate_down_per_ft", c.rate_down_per_ft);
+  vec("rate_ci_lo_per_ft", c.rate_ci_lo_per_ft);
+  vec("rate_ci_hi_per_ft", c.rate_ci_hi_per_ft);
+  vec("rate_rice_per_ft", c.rate_rice_per_ft);
+  vec("rate_discrete_per_ft", c.rate_discrete_per_ft);
+  vec("p_exceed_hat", c.p_exceed_hat);
+  vec("p_exceed_pred", c.p_exceed_pred);
+  vec("p_exceed_flight", c.p_exceed_flight);
+  if (!c.sos_rate_error.empty()) vec("sos_rate_error", c.sos_rate_error);
+  vec("record_max", c.record_max);
+  vec("record_min", c.record_min);
+}
+
+void write_load_comparison(hid_t group, const LoadComparison& l) {
+  put(group, "psd_sigma", l.psd_sigma);
+  put(group, "psd_a_bar", l.psd_a_bar);
+  put(group, "psd_n0_per_s", l.psd_n0_per_s);
+  put(group, "psd_omega_max_rad_s", l.psd_omega_max_rad_s);
+  put(group, "psd_limit_increment", l.psd_limit_increment);
+  put(group, "psd_design_level", l.psd_design_level);
+  const std::pair<const char*, const double*> mc[] = {
+      {"mc_sigma", &l.mc_sigma},         {"mc_sigma_lo", &l.mc_sigma_lo},
+      {"mc_sigma_hi", &l.mc_sigma_hi},   {"mc_a_bar", &l.mc_a_bar},
+      {"mc_a_bar_lo", &l.mc_a_bar_lo},   {"mc_a_bar_hi", &l.mc_a_bar_hi},
+      {"mc_n0_per_s", &l.mc_n0_per_s},   {"mc_n0_lo", &l.mc_n0_lo},
+      {"mc_n0_hi", &l.mc_n0_hi},         {"mc_limit_increment", &l.mc_limit_increment},
+      {"mc_limit_lo", &l.mc_limit_lo},   {"mc_limit_hi", &l.mc_limit_hi},
+      {"mc_design_level", &l.mc_design_level}, {"mc_design_lo", &l.mc_design_lo},
+      {"mc_design_hi", &l.mc_design_hi}};
+  for (const auto& [name, v] : mc) put(group, name, *v);
+}
+
+}  // namespace
+
+void write_analysis_group(std::int64_t file_id, const AnalysisResults& r, const std::string& source) {
+  h5::quiet();
+  const hid_t file = static_cast<hid_t>(file_id);
+  if (H5Lexists(file, "analysis", H5P_DEFAULT) > 0)
+    h5::check(H5Ldelete(file, "analysis", H5P_DEFAULT), kField, "cannot replace /analysis");
+  Handle top = h5::create_group(file, "analysis", kField);
+  put(top.get(), "format", std::string(analysis_format_name));
+  put(top.get(), "format_version", analysis_format_version);
+  put(top.get(), "source", source);
+  put(top.get(), "realizations", r.realizations);
+  put(top.get(), "samples", r.samples);
+  put(top.get(), "dx_ft", r.dx_ft);
+  put(top.get(), "airspeed_fps", r.airspeed_fps);
+  put(top.get(), "method", r.method);
+  put(top.get(), "flight_length_ft", r.flight_length_ft);
+  put(top.get(), "crossings",
+      std::string("up: x_k < y <= x_{k+1} at +level; down: x_k > -y >= x_{k+1} at -level; rates "
+                  "per ft of path (per s = per ft x airspeed_fps)"));
+  Handle loads;
+  if (r.loads_model) {
+    loads = h5::create_group(top.get(), "loads", kField);
+    for (const Attribute& a : r.loads_model->attributes())
+      h5::write_attribute(loads.get(), a, false, 0, kField);
+  }
+  for (const ChannelResult& c : r.channels) {
+    Handle g = h5::create_group(c.model.is_load ? loads.get() : top.get(), c.model.name, kField);
+    write_channel(g.get(), c);
+    for (const LoadComparison& l : r.loads)
+      if (c.model.is_load && l.output == c.model.name) write_load_comparison(g.get(), l);
+  }
+}
+
+FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<std::string>& overrides,
+                                   std::int64_t block_realizations,
+                                   const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  h5::quiet();
+  check_ensemble_file(path);  // format and version
+  FileAnalysis out;
+  std::vector<Attribute> root, gen;
+  std::vector<Component> components;
+  std::int64_t rows = 0, samples = 0;
+  {
+    Handle file = h5::checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                              "cannot open");
+    root = h5::read_attributes(file.get());
+    Handle g(H5Gopen2(file.get(), "generator", H5P_DEFAULT), H5Gclose);
+    if (g.valid()) {
+      gen = h5::read_attributes(g.get());
+      // Vector attributes longer than kMaxVectorAttribute are 1-D datasets of /generator.
+      H5G_info_t info{};
+      H5Gget_info(g.get(), &info);
+      for (hsize_t i = 0; i < info.nlinks; ++i) {
+        char name[256];
+        if (H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
+                               H5P_DEFAULT) < 0)
+          continue;
+        Handle ds(H5Dopen2(g.get(), name, H5P_DEFAULT), H5Dclose);
+        if (!ds.valid()) continue;
+        Handle sp(H5Dget_space(ds.get()), H5Sclose);
+        std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp.get())));
+        if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0)
+          gen.push_back({name, std::move(v)});
+      }
+    }
+  }
+  RunSettings settings;
+  std::string store = "histories";
+  for (const Attribute& a : root) {
+    if (a.name.find('.') == std::string::npos) continue;
+    const bool known = std::any_of(run_config_keys().begin(), run_config_keys().end(),
+                                   [&](const ConfigKey& k) { return k.name == a.name; });
+    if (!known) continue;
+    std::visit([&](const auto& v) { settings.set(a.name, ConfigValue(v)); }, a.value);
+    if (a.name == "output.store") store = std::get<std::string>(a.value);
+  }
+  for (const std::string& s : overrides) {
+    if (s.rfind("analysis.", 0) != 0 && s.rfind("loads.", 0) != 0)
+      throw Error(Errc::invalid_input, "--set",
+                  "'" + s + "': gustmc analyze takes analysis.* and loads.* keys only");
+    settings.set_assignment(s);
+  }
+  settings.set("analysis.enabled", true);
+  out.config = resolve_run_config(settings);
+  RunConfig& config = out.config;
+  for (const Attribute& a : root) {
+    if (a.name == "components")
+      for (std::size_t p = 0, q; p <= std::get<std::string>(a.value).size(); p = q + 1) {
+        const std::string& s = std::get<std::string>(a.value);
+        q = s.find(',', p);
+        if (q == std::string::npos) q = s.size();
+        if (q > p) components.push_back(parse_component(s.substr(p, q - p), "components"));
+      }
+    if (a.name == "realizations") rows = std::get<std::int64_t>(a.value);
+    if (a.name == "samples") samples = std::get<std::int64_t>(a.value);
+  }
+  if (store == "statistics")
+    throw Error(Errc::invalid_input, path,
+                "holds in-situ statistics only (output.store = statistics): its /analysis is "
+                "already the analysis of the whole ensemble");
+  if (components.empty() || rows <= 0 || samples != config.samples)
+    throw Error(Errc::hdf5, path, "attributes components / realizations / samples missing or inconsistent");
+  config.components = components;
+
+  EnsembleAnalysis analysis(config, components, gen, make_loads_model(config));
+  const std::int64_t row_bytes = samples * std::int64_t(components.size()) * 4;
+  std::int64_t block = block_realizations > 0
+                           ? block_realizations
+                           : std::max<std::int64_t>(16, (std::int64_t{32} << 20) / row_bytes);
+  block = std::min(block, rows);
+  EnsembleBuffer buffer(components, samples, block, 16);
+  std::vector<float> rowbuf(static_cast<std::size_t>(block * samples));
+  {
+    Handle file = h5::checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                              "cannot open");
+    std::vector<Handle> sets;
+    for (Component c : components)
+      sets.push_back(h5::checked(H5Dopen2(file.get(), std::string(component_name(c)).c_str(),
+                                          H5P_DEFAULT),
+                                 H5Dclose, path,
+                                 "no dataset /" + std::string(component_name(c))));
+    for (std::int64_t r0 = 0; r0 < rows; r0 += block) {
+      const std::int64_t nb = std::min(block, rows - r0);
+      BatchView<float> v = buffer.view();
+      v.n_realizations = nb;
+      for (std::size_t i = 0; i < components.size(); ++i) {
+        Handle fs(H5Dget_space(sets[i].get()), H5Sclose);
+        const hsize_t start[2] = {hsize_t(r0), 0}, count[2] = {hsize_t(nb), hsize_t(samples)};
+        H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+        Handle ms(H5Screate_simple(2, count, nullptr), H5Sclose);
+        h5::check(H5Dread(sets[i].get(), H5T_NATIVE_FLOAT, ms.get(), fs.get(), H5P_DEFAULT,
+                          rowbuf.data()),
+                  path, "cannot read /" + std::string(component_name(components[i])));
+        // [realization][sample] -> [sample][ld], in tiles of 16 x 16 for the caches.
+        float* dst = v[components[i]];
+        for (std::int64_t n0 = 0; n0 < samples; n0 += 16)
+          for (std::int64_t q0 = 0; q0 < nb; q0 += 16)
+            for (std::int64_t q = q0; q < std::min(nb, q0 + 16); ++q)
+              for (std::int64_t n = n0; n < std::min(samples, n0 + 16); ++n)
+                dst[n * v.ld + q] = rowbuf[std::size_t(q * samples + n)];
+      }
+      analysis.write_block(r0, nb, v);
+      if (progress) progress(r0 + nb, rows);
+    }
+  }
+  out.results = analysis.results();
+  {
+    Handle file = h5::checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, path,
+                              "cannot open for writing the analysis");
+    write_analysis_group(file.get(), out.results, "gustmc analyze");
+    H5Fflush(file.get(), H5F_SCOPE_GLOBAL);
+    if (!file.close()) h5::fail(path, "closing after writing /analysis failed", errno);
+  }
+  return out;
+}
+
+}  // namespace gustmc

@@ -1,0 +1,460 @@
+#include "gustmc/ensemble_analysis.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/owens_t.hpp>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "gustmc/error.hpp"
+#include "gustmc/psd_loads.hpp"
+#include "gustmc/spectrum.hpp"
+
+namespace gustmc {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
+
+/// int_lo^hi f by Gauss-Kronrod over decades (the spectra have structure at 1/L, at the response
+/// modes and at the band edge, decades apart).
+template <class F>
+double integrate_band(const F& f, double hi) {
+  using boost::math::quadrature::gauss_kronrod;
+  double sum = 0, lo = 0;
+  for (double b = hi * 1e-7; lo < hi; b = std::min(hi, b * 10)) {
+    sum += gauss_kronrod<double, 31>::integrate(f, lo, b, 10, 1e-11);
+    lo = b;
+  }
+  return sum;
+}
+
+const Attribute* find_attribute(const std::vector<Attribute>& a, const std::string& name) {
+  for (const Attribute& x : a)
+    if (x.name == name) return &x;
+  return nullptr;
+}
+double attribute_number(const std::vector<Attribute>& a, const std::string& name, double fallback) {
+  const Attribute* x = find_attribute(a, name);
+  if (!x) return fallback;
+  if (auto* d = std::get_if<double>(&x->value)) return *d;
+  if (auto* i = std::get_if<std::int64_t>(&x->value)) return double(*i);
+  return fallback;
+}
+std::vector<double> attribute_vector(const std::vector<Attribute>& a, const std::string& name) {
+  const Attribute* x = find_attribute(a, name);
+  if (!x) return {};
+  if (auto* v = std::get_if<std::vector<double>>(&x->value)) return *v;
+  if (auto* d = std::get_if<double>(&x->value)) return {*d};
+  return {};
+}
+
+/// Garwood's exact 95 % interval for a Poisson mean given a count n.
+std::pair<double, double> poisson_ci(std::int64_t n) {
+  const double lo = n == 0 ? 0.0 : boost::math::gamma_p_inv(double(n), 0.025);
+  const double hi = boost::math::gamma_p_inv(double(n) + 1.0, 0.975);
+  return {lo, hi};
+}
+
+/// P(x_k < y <= x_{k+1}) for a zero-mean stationary Gaussian sequence of variance sigma^2 and lag-1
+/// correlation rho: Phi(h) - Phi2(h, h; rho) = 2 T(h, sqrt((1 - rho)/(1 + rho))), h = y/sigma
+/// (Owen 1956, the bivariate normal on the diagonal).
+double sampled_upcrossing_probability(double y, double sigma, double rho) {
+  return 2.0 * boost::math::owens_t(y / sigma, std::sqrt((1.0 - rho) / (1.0 + rho)));
+}
+
+bool is_sos(const std::string& method) { return method.rfind("sos-", 0) == 0; }
+
+}  // namespace
+
+double ChannelModel::n0_rice_per_ft() const {
+  return m0_band > 0 ? std::sqrt(m2_band / m0_band) / (2.0 * kPi) : NAN;
+}
+
+std::vector<ChannelModel> channel_models(const RunConfig& config,
+                                         const std::vector<Attribute>& gen,
+                                         const std::optional<LoadsModel>& loads) {
+  const double dx = config.dx_ft;
+  const double nyquist = kPi / dx;
+  const std::string& method = config.generator.method;
+  std::vector<ChannelModel> out;
+  std::vector<ComponentSpectrum> spectra;
+  double gust_band = nyquist;
+  for (Component c : config.components) {
+    ChannelModel m;
+    m.name = std::string(component_name(c));
+    m.unit = std::string(component_unit(c));
+    if (method == "test-pattern") {  // uniform white samples: no spectrum to compare with
+      m.sigma_spec = m.sigma_expected = 1.0 / std::sqrt(12.0);
+      m.band_rad_per_ft = nyquist;
+      out.push_back(std::move(m));
+      spectra.push_back(ComponentSpectrum::make(c, config.parameters));
+      continue;
+    }
+    const ComponentSpectrum s = ComponentSpectrum::make(c, config.parameters);
+    spectra.push_back(s);
+    m.sigma_spec = std::sqrt(s.variance());
+    m.psd = [s](double w) { return s.psd(w); };
+    m.sigma_expected = m.sigma_spec;
+    m.band_rad_per_ft = nyquist;
+    const bool closed_r = c != Component::q && c != Component::r;
+    if (closed_r) m.autocorrelation = [s](double xi) { return s.autocorrelation(xi); };
+    if (is_sos(method)) {
+      m.sos_terms = static_cast<int>(attribute_number(gen, m.name + ".terms", 0));
+      m.sos_amplitude = attribute_number(gen, m.name + ".amplitude", 0);
+      m.sigma_expected =
+          std::sqrt(attribute_number(gen, m.name + ".generated_variance", s.variance()));
+      const std::vector<double> hi = attribute_vector(gen, m.name + ".omega_hi");
+      if (!hi.empty() && std::isfinite(hi.back())) m.band_rad_per_ft = std::min(hi.back(), nyquist);
+      const std::vector<double> centroid = attribute_vector(gen, m.name + ".omega_centroid");
+      if (config.generator.frequency_mode == "fixed" && !centroid.empty()) {
+        // The process a fixed-frequency SoS makes: K lines of power A^2/2 (Beal Eq. 11).
+        const double half_a2 = 0.5 * m.sos_amplitude * m.sos_amplitude;
+        m.autocorrelation = [centroid, half_a2](double xi) {
+          double r = 0;
+          for (double w : centroid) r += half_a2 * std::cos(w * xi);
+          return r;
+        };
+      }
+    }
+    const double band = m.band_rad_per_ft;
+    m.m0_band = integrate_band([&](double w) { return s.psd(w); }, band);
+    m.m2_band = integrate_band([&](double w) { return w * w * s.psd(w); }, band);
+    if (m.autocorrelation && (is_sos(method) ? config.generator.frequency_mode == "fixed" : true))
+      m.rho1 = m.autocorrelation(dx) / m.autocorrelation(0.0);
+    else
+      m.rho1 = integrate_band([&](double w) { return s.psd(w) * std::cos(w * dx); }, band) / m.m0_band;
+    if (c == Component::w) gust_band = band;
+    out.push_back(std::move(m));
+  }
+  if (loads) {
+    const ContinuousStateSpace& sys = loads->system;
+    const double V = loads->airspeed_fps;
+    std::vector<std::pair<int, ComponentSpectrum>> in;
+    for (std::size_t j = 0; j < loads->inputs.size(); ++j)
+      for (std::size_t k = 0; k < config.components.size(); ++k)
+        if (config.components[k] == loads->inputs[j]) in.emplace_back(int(j), spectra[k]);
+    for (int i = 0; i < sys.n_outputs; ++i) {
+      ChannelModel m;
+      m.name = sys.output_names[std::size_t(i)];
+      m.unit = sys.output_units[std::size_t(i)];
+      m.is_load = true;
+      m.skip_samples = loads->skip_samples;
+      // Phi_y(Omega) = sum_j |H_ij(j Omega V)|^2 Phi_j(Omega): spatial, per rad/ft.
+      auto H = std::make_shared<const FrequencyResponse>(sys);
+      m.psd = [H, in, i, V](double w) {
+        double p = 0;
+        for (const auto& [j, s] : in) p += std::norm((*H)(i, j, w * V)) * s.psd(w);
+        return p;
+      };
+      m.band_rad_per_ft = gust_band;
+      m.m0_band = integrate_band(m.psd, gust_band);
+      m.m2_band = integrate_band([&](double w) { return w * w * m.psd(w); }, gust_band);
+      m.sigma_expected = std::sqrt(m.m0_band);
+      m.sigma_spec = std::sqrt(integrate_band(m.psd, nyquist));
+      // R_y(xi) = int_0^band Phi_y cos(Omega xi): Phi_y tabulated once on a uniform grid and
+      // integrated by Simpson's rule (2^15 intervals: >= 60 points per period of cos at the
+      // longest lag the analysis asks for, and per width of the response's resonance).
+      constexpr int N = 1 << 15;
+      auto table = std::make_shared<std::vector<double>>(N + 1);
+      const double h = gust_band / N;
+      for (int k = 0; k <= N; ++k) (*table)[std::size_t(k)] = m.psd(h * k);
+      m.autocorrelation = [table, h](double xi) {
+        double sum = 0;
+        for (int k = 0; k <= N; ++k) {
+          const double wgt = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+          sum += wgt * (*table)[std::size_t(k)] * std::cos(h * k * xi);
+        }
+        return sum * h / 3.0;
+      };
+      m.rho1 = m.autocorrelation(dx) / m.autocorrelation(0.0);
+      out.push_back(std::move(m));
+    }
+  }
+  return out;
+}
+
+EnsembleAnalysis::EnsembleAnalysis(const RunConfig& config, const std::vector<Component>& components,
+                                   const std::vector<Attribute>& generator_attributes,
+                                   std::optional<LoadsModel> loads)
+    : config_(config), components_(components), loads_(std::move(loads)) {
+  RunConfig c = config;
+  c.components = components;
+  models_ = channel_models(c, generator_attributes, loads_);
+  std::vector<double> levels_sigma = config.analysis.levels_sigma;
+  levels_sigma.push_back(0.0);  // N0 is counted at zero
+  std::sort(levels_sigma.begin(), levels_sigma.end());
+  levels_sigma.erase(std::unique(levels_sigma.begin(), levels_sigma.end()), levels_sigma.end());
+  for (const ChannelModel& m : models_) {
+    StatisticsOptions o;
+    o.dx = config.dx_ft;
+    o.welch_segment = std::size_t(config.analysis.welch_segment);
+    o.max_lag = std::size_t(config.analysis.max_lag);
+    if (o.max_lag + std::size_t(m.skip_samples) >= std::size_t(config.samples))
+      o.max_lag = std::size_t(std::max<std::int64_t>(0, config.samples - m.skip_samples - 2));
+    if (o.welch_segment + std::size_t(m.skip_samples) > std::size_t(config.samples)) o.welch_segment = 0;
+    for (double h : levels_sigma) o.levels.push_back(h * m.sigma_expected);
+    o.skip_samples = m.skip_samples;
+    stats_.emplace_back(m.name, std::move(o));
+  }
+}
+
+EnsembleAnalysis::~EnsembleAnalysis() = default;
+
+void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) {
+  std::size_t ch = 0;
+  for (Component c : components_) {
+    if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
+    stats_[ch++].add_block(block[c], block.n_samples, block.ld, count);
+  }
+  if (loads_) {
+    const int p = loads_->system.n_outputs;
+    const std::size_t per = std::size_t(block.n_samples * block.ld);
+    if (load_buffer_.size() < per * std::size_t(p)) load_buffer_.assign(per * std::size_t(p), 0.0f);
+    std::vector<float*> outs;
+    for (int i = 0; i < p; ++i) outs.push_back(load_buffer_.data() + std::size_t(i) * per);
+    run_loads_response(*loads_, block, count, outs.data());
+    for (int i = 0; i < p; ++i) stats_[ch++].add_block(outs[std::size_t(i)], block.n_samples, block.ld, count);
+    if (loads_sink_) loads_sink_(row, count, outs, block.ld);
+  }
+  realizations_ += count;
+}
+
+AnalysisResults EnsembleAnalysis::results() const {
+  AnalysisResults res;
+  res.realizations = realizations_;
+  res.samples = config_.samples;
+  res.dx_ft = config_.dx_ft;
+  res.airspeed_fps = config_.parameters.airspeed_fps;
+  res.method = config_.generator.method;
+  res.loads_model = loads_;
+  const double dx = config_.dx_ft;
+  res.flight_length_ft = config_.analysis.flight_length_ft > 0 ? config_.analysis.flight_length_ft
+                                                              : dx * double(config_.samples - 1);
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    const ChannelModel& m = models_[i];
+    const ComponentStatistics& s = stats_[i];
+    ChannelResult r;
+    r.model = m;
+    if (s.realizations() == 0) {
+      res.channels.push_back(std::move(r));
+      continue;
+    }
+    r.sigma_hat = s.sigma_hat();
+    r.mean_hat = s.mean();
+    r.skewness = s.skewness();
+    r.kurtosis = s.kurtosis();
+    r.realization_sigma = s.realization_sigma();
+    {  // 95 % interval of sigma from the spread of the per-realization mean squares
+      const double R = double(r.realization_sigma.size());
+      double mean = 0, m2 = 0;
+      for (double x : r.realization_sigma) mean += x * x;
+      mean /= R;
+      for (double x : r.realization_sigma) m2 += (x * x - mean) * (x * x - mean);
+      const double se = R > 1 ? std::sqrt(m2 / (R - 1) / R) : NAN;
+      r.sigma_ci_lo = std::sqrt(std::max(0.0, mean - kZ95 * se));
+      r.sigma_ci_hi = std::sqrt(mean + kZ95 * se);
+    }
+    if (s.psd().segments() > 0) {
+      r.omega = s.psd().omega();
+      r.psd_hat = s.psd().psd();
+      std::size_t inside = 0, tested = 0;
+      for (std::size_t k = 0; k < r.omega.size(); ++k) {
+        r.psd_dof.push_back(s.psd().dof(k));
+        r.psd_target.push_back(m.psd ? m.psd(r.omega[k]) : NAN);
+        if (k == 0 || !m.psd) continue;
+        boost::math::chi_squared chi(r.psd_dof.back());
+        const double ratio = r.psd_hat[k] / r.psd_target[k];
+        ++tested;
+        inside += ratio >= boost::math::quantile(chi, 0.005) / r.psd_dof.back() &&
+                  ratio <= boost::math::quantile(chi, 0.995) / r.psd_dof.back();
+      }
+      r.psd_bins_inside_99 = tested ? double(inside) / double(tested) : NAN;
+    }
+    r.acov_hat = s.autocovariance();
+    for (std::size_t l = 0; l < r.acov_hat.size(); ++l) {
+      r.lag_ft.push_back(double(l) * dx);
+      r.acov_target.push_back(m.autocorrelation ? m.autocorrelation(double(l) * dx) : NAN);
+    }
+    const LevelCrossingCounter& cr = s.crossings();
+    r.levels = cr.levels();
+    r.up = cr.up();
+    r.down = cr.down();
+    r.intervals = cr.intervals();
+    r.record_max = cr.record_max();
+    r.record_min = cr.record_min();
+    const double X = double(r.intervals) * dx;  // ft of path observed
+    const double n_rec = double(r.record_max.size());
+    const double record_ft = n_rec > 0 ? X / n_rec : 0;
+    const double n0_rice = m.n0_rice_per_ft();
+    const double sig = m.sigma_expected;
+    for (std::size_t k = 0; k < r.levels.size(); ++k) {
+      const double y = r.levels[k];
+      r.rate_up_per_ft.push_back(double(r.up[k]) / X);
+      r.rate_down_per_ft.push_back(double(r.down[k]) / X);
+      const auto [lo, hi] = poisson_ci(r.up[k]);
+      r.rate_ci_lo_per_ft.push_back(lo / X);
+      r.rate_ci_hi_per_ft.push_back(hi / X);
+      r.rate_rice_per_ft.push_back(n0_rice * std::exp(-0.5 * y * y / (sig * sig)));
+      const double p_int = sampled_upcrossing_probability(y, sig, m.rho1);
+      r.rate_discrete_per_ft.push_back(p_int / dx);
+      std::int64_t exceeded = 0;
+      for (double mx : r.record_max) exceeded += mx >= y;
+      r.p_exceed_hat.push_back(n_rec > 0 ? double(exceeded) / n_rec : NAN);
+      r.p_exceed_pred.push_back(1.0 - std::exp(-p_int / dx * record_ft));
+      r.p_exceed_flight.push_back(1.0 - std::exp(-p_int / dx * res.flight_length_ft));
+      if (m.sos_terms > 0) {
+        // Edgeworth: a K-term SoS has kurtosis 3 - 3/(2K), so its density at h = y/sigma is
+        // phi(h) [1 + (kappa - 3)/24 He4(h)], He4 = h^4 - 6 h^2 + 3; crossing rates scale with it.
+        const double h = y / sig, K = m.sos_terms;
+        r.sos_rate_error.push_back(-3.0 / (2.0 * K) / 24.0 * (h * h * h * h - 6 * h * h + 3));
+      }
+    }
+    if (m.sos_terms > 0) {
+      const double bound = m.sos_amplitude * m.sos_terms;
+      double first_bad = NAN;
+      for (std::size_t k = 0; k < r.levels.size(); ++k)
+        if (std::fabs(r.sos_rate_error[k]) > 0.1 || r.levels[k] >= bound) {
+          first_bad = r.levels[k] / sig;
+          break;
+        }
+      if (std::isfinite(first_bad)) {
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "%s: levels >= %.3g sigma lie where a %d-term SoS is not Gaussian (kurtosis "
+                      "3 - 3/(2K) = %.5f, crossing rates off by > 10 %% by Edgeworth; no value can "
+                      "exceed A K = %.4g %s): use more terms (generator.terms) or a filter method "
+                      "(dryden-exact) for these levels",
+                      m.name.c_str(), first_bad, m.sos_terms, 3.0 - 1.5 / m.sos_terms, bound,
+                      m.unit.c_str());
+        r.warnings.push_back(buf);
+      }
+    }
+    res.channels.push_back(std::move(r));
+  }
+  if (loads_) {
+    const ContinuousStateSpace& sys = loads_->system;
+    const double V = loads_->airspeed_fps;
+    std::vector<GustInput> gusts;
+    for (std::size_t j = 0; j < loads_->inputs.size(); ++j)
+      gusts.push_back({int(j), ComponentSpectrum::make(loads_->inputs[j], config_.parameters)});
+    const double sigma_w = config_.parameters.sigma_w_fps;
+    const double rate = loads_->design_rate_per_hour;
+    for (const ChannelResult& ch : res.channels) {
+      if (!ch.model.is_load) continue;
+      int out = 0;
+      while (sys.output_names[std::size_t(out)] != ch.model.name) ++out;
+      LoadComparison lc;
+      lc.output = ch.model.name;
+      lc.unit = ch.model.unit;
+      const PsdResponse p = psd_response(sys, out, gusts, V, ch.model.band_rad_per_ft * V, sigma_w);
+      lc.psd_sigma = p.sigma_y;
+      lc.psd_a_bar = p.a_bar;
+      lc.psd_n0_per_s = p.n0_per_s;
+      lc.psd_omega_max_rad_s = p.omega_max_rad_s;
+      lc.psd_limit_increment = loads_->u_sigma_fps * p.a_bar;
+      lc.psd_design_level = rice_level(p.n0_per_s * 3600.0, p.sigma_y, rate);
+      lc.mc_sigma = ch.sigma_hat;
+      lc.mc_sigma_lo = ch.sigma_ci_lo;
+      lc.mc_sigma_hi = ch.sigma_ci_hi;
+      lc.mc_a_bar = ch.sigma_hat / sigma_w;
+      lc.mc_a_bar_lo = ch.sigma_ci_lo / sigma_w;
+      lc.mc_a_bar_hi = ch.sigma_ci_hi / sigma_w;
+      lc.mc_limit_increment = loads_->u_sigma_fps * lc.mc_a_bar;
+      lc.mc_limit_lo = loads_->u_sigma_fps * lc.mc_a_bar_lo;
+      lc.mc_limit_hi = loads_->u_sigma_fps * lc.mc_a_bar_hi;
+      // N0 counted: up-crossings of zero (levels always include 0).
+      const std::size_t z = std::size_t(std::find(ch.levels.begin(), ch.levels.end(), 0.0) - ch.levels.begin());
+      if (z < ch.levels.size()) {
+        lc.mc_n0_per_s = ch.rate_up_per_ft[z] * V;
+        lc.mc_n0_lo = ch.rate_ci_lo_per_ft[z] * V;
+        lc.mc_n0_hi = ch.rate_ci_hi_per_ft[z] * V;
+        auto level = [&](double n0, double sigma) {
+          return n0 * 3600.0 > rate ? rice_level(n0 * 3600.0, sigma, rate) : NAN;
+        };
+        lc.mc_design_level = level(lc.mc_n0_per_s, lc.mc_sigma);
+        lc.mc_design_lo = level(lc.mc_n0_lo, lc.mc_sigma_lo);
+        lc.mc_design_hi = level(lc.mc_n0_hi, lc.mc_sigma_hi);
+      }
+      res.loads.push_back(lc);
+    }
+  }
+  return res;
+}
+
+std::string format_analysis_table(const AnalysisResults& r) {
+  std::ostringstream o;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "analysis: %lld realizations x %lld samples, Dx = %g ft (dt = %.4g s at V = %g ft/s), "
+                "%s\n",
+                (long long)r.realizations, (long long)r.samples, r.dx_ft, r.dx_ft / r.airspeed_fps,
+                r.airspeed_fps, r.method.c_str());
+  o << b;
+  std::snprintf(b, sizeof b, "  %-9s %11s %11s %11s %7s %7s %7s  %10s %10s %8s  %s\n", "channel",
+                "sigma_hat", "sigma_gen", "sigma_spec", "ratio", "skew", "kurt", "N0_hat/s",
+                "N0_Rice/s", "N3/Rice", "unit");
+  o << b;
+  for (const ChannelResult& c : r.channels) {
+    const double V = r.airspeed_fps;
+    double n0 = NAN, n3 = NAN;
+    for (std::size_t k = 0; k < c.levels.size(); ++k) {
+      const double h = c.levels[k] / c.model.sigma_expected;
+      if (h == 0) n0 = c.rate_up_per_ft[k] * V;
+      if (std::fabs(h - 3.0) < 1e-9) n3 = c.rate_up_per_ft[k] / c.rate_discrete_per_ft[k];
+    }
+    std::snprintf(b, sizeof b, "  %-9s %11.5g %11.5g %11.5g %7.4f %7.3f %7.3f  %10.4g %10.4g %8.3f  %s\n",
+                  c.model.name.c_str(), c.sigma_hat, c.model.sigma_expected, c.model.sigma_spec,
+                  c.sigma_hat / c.model.sigma_expected, c.skewness, c.kurtosis, n0,
+                  c.model.n0_rice_per_ft() * V, n3, c.model.unit.c_str());
+    o << b;
+  }
+  o << "  (sigma_gen: the variance the generator is built to produce; N0_Rice: Rice's N0 over "
+       "[0, band] of the spectrum; N3/Rice: up-crossings of +3 sigma counted / the sampled-Gaussian "
+       "prediction)\n";
+  for (const ChannelResult& c : r.channels)
+    for (const std::string& w : c.warnings) o << "  warning: " << w << "\n";
+  if (!r.loads.empty() && r.loads_model) {
+    const LoadsModel& lm = *r.loads_model;
+    o << "loads: " << lm.description << "\n";
+    std::snprintf(b, sizeof b,
+                  "  PSD method (CS-25.341(b)) vs Monte Carlo [95 %% CI]; U_sigma = %g ft/s, design "
+                  "rate %g per hour\n",
+                  lm.u_sigma_fps, lm.design_rate_per_hour);
+    o << b;
+    for (const LoadComparison& l : r.loads) {
+      const bool g = l.unit == "g";
+      std::snprintf(b, sizeof b, "  %s [%s]:\n", l.output.c_str(), l.unit.c_str());
+      o << b;
+      std::snprintf(b, sizeof b, "    %-26s %12s %28s\n", "", "PSD", "Monte Carlo [95 % CI]");
+      o << b;
+      auto row = [&](const char* name, double psd, double mc, double lo, double hi) {
+        std::snprintf(b, sizeof b, "    %-26s %12.5g %12.5g [%.5g, %.5g]\n", name, psd, mc, lo, hi);
+        o << b;
+      };
+      row("sigma_y", l.psd_sigma, l.mc_sigma, l.mc_sigma_lo, l.mc_sigma_hi);
+      row("A_bar (per ft/s)", l.psd_a_bar, l.mc_a_bar, l.mc_a_bar_lo, l.mc_a_bar_hi);
+      row("N0 (per s)", l.psd_n0_per_s, l.mc_n0_per_s, l.mc_n0_lo, l.mc_n0_hi);
+      if (g) {
+        row("limit load 1 g + U_s A_bar", 1 + l.psd_limit_increment, 1 + l.mc_limit_increment,
+            1 + l.mc_limit_lo, 1 + l.mc_limit_hi);
+        row("limit load 1 g - U_s A_bar", 1 - l.psd_limit_increment, 1 - l.mc_limit_increment,
+            1 - l.mc_limit_hi, 1 - l.mc_limit_lo);
+      } else {
+        row("limit increment U_s A_bar", l.psd_limit_increment, l.mc_limit_increment,
+            l.mc_limit_lo, l.mc_limit_hi);
+      }
+      row("level at design rate (Rice)", l.psd_design_level, l.mc_design_level, l.mc_design_lo,
+          l.mc_design_hi);
+    }
+  }
+  return o.str();
+}
+
+}  // namespace gustmc
