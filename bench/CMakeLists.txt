@@ -1,6 +1,10 @@
 # bench/bench_*.cpp: Google Benchmark programs (items_per_second = term-samples or samples).
 # bench/*.cpp otherwise: plain programs that print tables (e.g. the Beal trade-off sweep).
 file(GLOB _all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT GUSTMC_CUDA)
+  # bench_gpu*.cpp call the CUDA kernels (gustmc_kernels_cuda, linked through gustmc_engine when ON)
+  list(FILTER _all EXCLUDE REGEX "/bench_gpu[^/]*\\.cpp$")
+endif()
 foreach(src IN LISTS _all)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

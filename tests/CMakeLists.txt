@@ -2,6 +2,10 @@
 # message when no device is present), "slow" for test_slow_*.cpp, "unit" for the rest.
 include(GoogleTest)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT GUSTMC_CUDA)
+  # test_gpu_*.cpp drive the CUDA backend (linked through gustmc_engine when GUSTMC_CUDA is ON)
+  list(FILTER _tests EXCLUDE REGEX "/test_gpu_[^/]*\\.cpp$")
+endif()
 foreach(src IN LISTS _tests)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -35,6 +35,19 @@ struct scalar_lane {
   GUSTMC_HD static GUSTMC_INLINE T sin(T x) { return std::sin(x); }
   GUSTMC_HD static GUSTMC_INLINE T cos(T x) { return std::cos(x); }
   GUSTMC_HD static GUSTMC_INLINE T log(T x) { return std::log(x); }
+  /// Sine of |x| <= pi where the device has a faster approximation: __sinf on the GPU (float;
+  /// |err| <= 2^-21.41 on [-pi, pi], CUDA C Programming Guide, intrinsic functions), std::sin on the
+  /// host and for double.
+  GUSTMC_HD static GUSTMC_INLINE T sin_fast(T x) {
+#if defined(__CUDA_ARCH__)
+    if constexpr (sizeof(T) == 4)
+      return __sinf(x);
+    else
+      return std::sin(x);
+#else
+    return std::sin(x);
+#endif
+  }
   GUSTMC_HD static GUSTMC_INLINE T reduce_add(T x) { return x; }
 };
 

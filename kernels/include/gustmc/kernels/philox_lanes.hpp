@@ -56,7 +56,7 @@ template <class U>
 GUSTMC_HD GUSTMC_INLINE void philox4x32_10(U& c0, U& c1, U& c2, U& c3, std::uint32_t k0,
                                            std::uint32_t k1) {
   using L = u32_lane<U>;
-#if defined(__CUDACC__)
+#if defined(__CUDA_ARCH__)
 #pragma unroll
 #endif
   for (int round = 0; round < 10; ++round) {

@@ -108,6 +108,12 @@ GUSTMC_HD GUSTMC_INLINE V sin_turns(const typename sos_lane<V>::uvec& ph) {
   return L::fmadd(p, z * x, x);
 }
 
+/// eps_{r,k} in turns * 2^64 from word 0 of Philox call k of the sos_phase stream (SosPlan::phase_word):
+/// eps = -pi + 2 pi w 2^-32  ->  turns = w 2^-32 - 1/2 = (w << 32) + 2^63 (mod 2^64), exactly.
+GUSTMC_HD GUSTMC_INLINE std::uint64_t phase_word_of(std::uint32_t w) {
+  return (static_cast<std::uint64_t>(w) << 32) + (std::uint64_t(1) << 63);
+}
+
 /// Top phase bits of W lanes at sample n, less `back` increments-halves: P0 + n D - (half ? D/2 : 0).
 template <class V>
 GUSTMC_HD GUSTMC_INLINE typename sos_lane<V>::uvec phase_top_at(const std::uint64_t* p0,
@@ -141,12 +147,14 @@ GUSTMC_HD inline void increment_sincos(const SosArgs& a, bool half, T* sin_out, 
   }
 }
 
+/// A * acc into rows n0 ... n0 + rows - 1 of the output (or added to it), `lanes` columns; acc rows
+/// are ld_acc apart (CPU: the block's lanes; device: the threads of a block, one column each).
 template <class T>
-GUSTMC_HD inline void store_tile(const SosArgs& a, const T* acc, std::int64_t n0, int rows) {
+GUSTMC_HD inline void store_rows(const SosArgs& a, const T* acc, std::int64_t ld_acc, int lanes,
+                                 std::int64_t n0, int rows) {
   const T amp = static_cast<T>(a.amplitude);
-  const int lanes = a.lanes;
   for (int i = 0; i < rows; ++i) {
-    const T* src = acc + static_cast<std::int64_t>(i) * lanes;
+    const T* src = acc + static_cast<std::int64_t>(i) * ld_acc;
     if (a.out_f != nullptr) {
       float* dst = a.out_f + (n0 + i) * a.ld;
       if (a.accumulate)
@@ -161,6 +169,22 @@ GUSTMC_HD inline void store_tile(const SosArgs& a, const T* acc, std::int64_t n0
         for (int l = 0; l < lanes; ++l) dst[l] = static_cast<double>(amp * src[l]);
     }
   }
+}
+
+template <class T>
+GUSTMC_HD inline void store_tile(const SosArgs& a, const T* acc, std::int64_t n0, int rows) {
+  store_rows<T>(a, acc, a.lanes, a.lanes, n0, rows);
+}
+
+/// Reinsch coefficient of one (term, lane) from sin and cos of theta/2 in double: 4 sin^2(theta/2)
+/// (standard form) or 4 cos^2(theta/2) (flipped), rounded to T, and the rounding residual (the
+/// second word of split terms). From the half-angle sine so small theta keeps full relative
+/// accuracy (2 - 2 cos(theta) would cancel).
+template <class T>
+GUSTMC_HD GUSTMC_INLINE void reinsch_lambda(double h, double c, bool standard, T& lam, T& lam_lo) {
+  const double l = standard ? 4.0 * h * h : 4.0 * c * c;
+  lam = static_cast<T>(l);
+  lam_lo = static_cast<T>(l - static_cast<double>(lam));
 }
 
 /// Runs f.group<G>(k) over [k_begin, k_end) in groups of G, the remainder as one group of R < G.
@@ -203,10 +227,21 @@ struct TileCtx {
   using T = typename lane<V>::scalar;
   static constexpr int W = sos_lane<V>::width;
   const SosArgs* a;
-  T* acc;              // [rows][lanes]
+  T* acc;              // [rows][ld_acc]
   std::int64_t n0;     // first sample of the tile
   int rows;            // even
-  GUSTMC_HD std::int64_t off(int k, int v) const { return static_cast<std::int64_t>(k) * a->lanes + v * W; }
+  // Strides between terms of a->phase0 (ld_phase), of a->dphase and the coefficient tables
+  // (ld_incr), and between rows of acc (ld_acc). The CPU sets all three to a->lanes; the device
+  // form (sos_column_tile) reads one column of [K][ld] tables, shared increments with ld_incr = 0
+  // when the frequencies are fixed, and a shared-memory tile with ld_acc = threads per block.
+  std::int64_t ld_phase = 0, ld_incr = 0, ld_acc = 0;
+  GUSTMC_HD std::int64_t poff(int k, int v) const { return static_cast<std::int64_t>(k) * ld_phase + v * W; }
+  GUSTMC_HD std::int64_t coff(int k, int v) const { return static_cast<std::int64_t>(k) * ld_incr + v * W; }
+  GUSTMC_HD void set_strides(std::int64_t phase, std::int64_t incr, std::int64_t accld) {
+    ld_phase = phase;
+    ld_incr = incr;
+    ld_acc = accld;
+  }
 };
 
 // ---- Chebyshev: s_{n+1} = 2 cos(theta) s_n - s_{n-1} (1 FMA per term-sample) ----------------------
@@ -221,17 +256,17 @@ struct ChebyshevTile : TileCtx<V, NV> {
   GUSTMC_HD GUSTMC_INLINE void group(int k0) {
     using L = lane<V>;
     const SosArgs& a = *this->a;
-    const int lanes = a.lanes;
+    const std::int64_t lanes = this->ld_acc;  // acc row stride
     V cc[G][NV];
     GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v)
-      cc[j][v] = L::loadu(c2 + this->off(k0 + j, v));
+      cc[j][v] = L::loadu(c2 + this->coff(k0 + j, v));
     const int M = a.anchor_interval;
     for (int m0 = 0; m0 < this->rows; m0 += M) {
       V p[G][NV], q[G][NV];  // s_{n-2}, s_{n-1}
       GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-        const auto o = this->off(k0 + j, v);
+        const auto o = this->coff(k0 + j, v);
         V s1, c1;
-        sincos_turns<V>(phase_top_at<V>(a.phase0 + o, a.dphase + o,
+        sincos_turns<V>(phase_top_at<V>(a.phase0 + this->poff(k0 + j, v), a.dphase + o,
                                         static_cast<std::uint64_t>(this->n0 + m0 - 1), false),
                         s1, c1);
         q[j][v] = s1;
@@ -278,20 +313,20 @@ struct ReinschTile : TileCtx<V, NV> {
   GUSTMC_HD GUSTMC_INLINE void group(int k0) {
     using L = lane<V>;
     const SosArgs& a = *this->a;
-    const int lanes = a.lanes;
+    const std::int64_t lanes = this->ld_acc;  // acc row stride
     V lm[G][NV], ll[G][NV];
     GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-      lm[j][v] = L::loadu(lam + this->off(k0 + j, v));
-      if constexpr (Split) ll[j][v] = L::loadu(lam_lo + this->off(k0 + j, v));
+      lm[j][v] = L::loadu(lam + this->coff(k0 + j, v));
+      if constexpr (Split) ll[j][v] = L::loadu(lam_lo + this->coff(k0 + j, v));
     }
     const int M = a.anchor_interval / anchor_divisor > 1 ? a.anchor_interval / anchor_divisor : 2;
     for (int m0 = 0; m0 < this->rows; m0 += M) {
       V s[G][NV], d[G][NV];
       GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-        const auto o = this->off(k0 + j, v);
+        const auto o = this->coff(k0 + j, v);
         // psi = phi_{n-1} - theta/2, the midpoint of samples n-2 and n-1
         V sp, cp;
-        sincos_turns<V>(phase_top_at<V>(a.phase0 + o, a.dphase + o,
+        sincos_turns<V>(phase_top_at<V>(a.phase0 + this->poff(k0 + j, v), a.dphase + o,
                                         static_cast<std::uint64_t>(this->n0 + m0 - 1), true),
                         sp, cp);
         const V h = L::loadu(sh + o), c = L::loadu(ch + o);
@@ -334,18 +369,17 @@ struct RotationTile : TileCtx<V, NV> {
   GUSTMC_HD GUSTMC_INLINE void group(int k0) {
     using L = lane<V>;
     const SosArgs& a = *this->a;
-    const int lanes = a.lanes;
+    const std::int64_t lanes = this->ld_acc;  // acc row stride
     V ct[G][NV], st[G][NV];
     GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-      ct[j][v] = L::loadu(cth + this->off(k0 + j, v));
-      st[j][v] = L::loadu(sth + this->off(k0 + j, v));
+      ct[j][v] = L::loadu(cth + this->coff(k0 + j, v));
+      st[j][v] = L::loadu(sth + this->coff(k0 + j, v));
     }
     const int M = a.anchor_interval;
     for (int m0 = 0; m0 < this->rows; m0 += M) {
       V c[G][NV], s[G][NV];  // cos, sin of phi_{n-1}
       GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-        const auto o = this->off(k0 + j, v);
-        sincos_turns<V>(phase_top_at<V>(a.phase0 + o, a.dphase + o,
+        sincos_turns<V>(phase_top_at<V>(a.phase0 + this->poff(k0 + j, v), a.dphase + this->coff(k0 + j, v),
                                         static_cast<std::uint64_t>(this->n0 + m0 - 1), false),
                         s[j][v], c[j][v]);
       }
@@ -366,7 +400,9 @@ struct RotationTile : TileCtx<V, NV> {
 };
 
 // ---- exact-simd: a vector sine of the exact phase at every term-sample ----------------------------
-template <class V, int NV>
+// Hw (device "exact-libm"): the lane's own sine (lane<V>::sin_fast: __sinf on the GPU, std::sin on the
+// host) of the exact phase read as a signed angle in [-pi, pi) instead of the integer fold + polynomial.
+template <class V, int NV, bool Hw = false>
 struct ExactTile : TileCtx<V, NV> {
   using T = typename lane<V>::scalar;
   using TileCtx<V, NV>::W;
@@ -375,13 +411,13 @@ struct ExactTile : TileCtx<V, NV> {
     using L = lane<V>;
     using SL = sos_lane<V>;
     const SosArgs& a = *this->a;
-    const int lanes = a.lanes;
+    const std::int64_t lanes = this->ld_acc;  // acc row stride
     typename SL::phase ph[G][NV], dp[G][NV];
     GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
-      const auto o = this->off(k0 + j, v);
+      const auto op = this->poff(k0 + j, v), o = this->coff(k0 + j, v);
       alignas(64) std::uint64_t tmp[SL::width];
       for (int l = 0; l < SL::width; ++l)
-        tmp[l] = a.phase0[o + l] + static_cast<std::uint64_t>(this->n0) * a.dphase[o + l];
+        tmp[l] = a.phase0[op + l] + static_cast<std::uint64_t>(this->n0) * a.dphase[o + l];
       ph[j][v] = SL::phase_load(tmp);
       dp[j][v] = SL::phase_load(a.dphase + o);
     }
@@ -390,7 +426,12 @@ struct ExactTile : TileCtx<V, NV> {
       GUSTMC_SOS_UNROLL for (int v = 0; v < NV; ++v) {
         V sv[G][NV];
         GUSTMC_SOS_UNROLL for (int j = 0; j < G; ++j) {
-          sv[j][v] = sin_turns<V>(SL::phase_top(ph[j][v]));
+          if constexpr (Hw) {
+            const T scale = SL::turn_bits == 32 ? T(two_pi * 0x1p-32) : T(two_pi * 0x1p-64);
+            sv[j][v] = L::sin_fast(SL::to_real_signed(SL::phase_top(ph[j][v])) * L::broadcast(scale));
+          } else {
+            sv[j][v] = sin_turns<V>(SL::phase_top(ph[j][v]));
+          }
           SL::phase_add(ph[j][v], dp[j][v]);
         }
         L::storeu(row + v * W, L::loadu(row + v * W) + tree_sum<G, NV>(sv, v));
@@ -404,6 +445,7 @@ template <class V, int NV, class F>
 GUSTMC_HD inline void tile_loop(const SosArgs& a, F& f, typename lane<V>::scalar* acc) {
   using T = typename lane<V>::scalar;
   const int lanes = a.lanes;
+  f.set_strides(lanes, lanes, lanes);
   for (std::int64_t n0 = 0; n0 < a.n_samples; n0 += sos_tile) {
     const int rows = static_cast<int>((a.n_samples - n0 < sos_tile) ? a.n_samples - n0 : sos_tile);
     const int rows_even = rows + (rows & 1);  // sos_tile is even: still fits
@@ -424,8 +466,8 @@ template <class V, int NV>
 struct RotationRun : RotationTile<V, NV> {
   GUSTMC_HD void run() { run_groups<NV == 1 ? 4 : 3>(0, this->a->terms, *this); }
 };
-template <class V, int NV>
-struct ExactRun : ExactTile<V, NV> {
+template <class V, int NV, bool Hw = false>
+struct ExactRun : ExactTile<V, NV, Hw> {
   GUSTMC_HD void run() { run_groups<NV == 1 ? 4 : 2>(0, this->a->terms, *this); }
 };
 template <class V, int NV>
@@ -438,12 +480,19 @@ struct ReinschRun {
   typename lane<V>::scalar* acc;
   std::int64_t n0;
   int rows;
+  std::int64_t ld_phase = 0, ld_incr = 0, ld_acc = 0;  // see TileCtx
+  GUSTMC_HD void set_strides(std::int64_t phase, std::int64_t incr, std::int64_t accld) {
+    ld_phase = phase;
+    ld_incr = incr;
+    ld_acc = accld;
+  }
   template <class F>
   GUSTMC_HD void set(F& f) {
     f.a = a;
     f.acc = acc;
     f.n0 = n0;
     f.rows = rows;
+    f.set_strides(ld_phase, ld_incr, ld_acc);
   }
   GUSTMC_HD void run() {
     set(low);
@@ -492,14 +541,10 @@ GUSTMC_HD inline void reinsch_kernel(const SosArgs& a) {
       sh[sos_chunk_terms * sos_max_lanes], ch[sos_chunk_terms * sos_max_lanes];
   double shd[sos_chunk_terms * sos_max_lanes], chd[sos_chunk_terms * sos_max_lanes];
   increment_sincos<double>(a, true, shd, chd);
-  // lambda from the half-angle sine in double: 4 sin^2(theta/2) keeps full relative accuracy
-  // for small theta (2 - 2 cos(theta) would cancel)
   const int low_end = a.terms_low * a.lanes;
   for (int i = 0; i < a.terms * a.lanes; ++i) {
     const double h = shd[i], c = chd[i];
-    const double l = i < low_end ? 4.0 * h * h : 4.0 * c * c;
-    lam[i] = static_cast<T>(l);
-    lam_lo[i] = static_cast<T>(l - static_cast<double>(lam[i]));
+    reinsch_lambda<T>(h, c, i < low_end, lam[i], lam_lo[i]);
     sh[i] = static_cast<T>(h);
     ch[i] = static_cast<T>(c);
   }
@@ -596,6 +641,101 @@ GUSTMC_HD inline void beal_kernel(const SosArgs& a) {
       }
     }
     store_tile<T>(a, acc, n0, rows);
+  }
+}
+
+// ---- the device form: one realization per thread, one tile of samples per call ---------------------
+// A GPU thread cannot keep the CPU's [sos_tile][sos_max_lanes] stack tile and per-call coefficient
+// arrays (~170 KB): the coefficients come precomputed in [K][ld] tables (ld_incr = 0: one row shared
+// by all realizations, fixed frequencies) and the accumulator is one column of a shared-memory tile
+// (rows ld_acc apart). The same Run structs run the same groups of terms over the same samples, tiles
+// start on multiples of the anchor interval (the caller's contract: rows_per_tile % M == 0) and the
+// term chunks are summed in the CPU's order, so each realization gets the CPU scalar reference's bits
+// (except the Hw sine, which differs from std::sin by the device intrinsic's error).
+
+/// Tables of one realization column. coef: rotation {cos theta, sin theta}; reinsch {lam, lam_lo,
+/// sin(theta/2), cos(theta/2)} (column_coefficients); exact kernels: none.
+template <class T>
+struct SosColumn {
+  const std::uint64_t* phase0 = nullptr;  ///< [K][ld_phase], pointing at this realization's column
+  const std::uint64_t* dphase = nullptr;  ///< [K][ld_incr]
+  const T* coef[4] = {nullptr, nullptr, nullptr, nullptr};  ///< [K][ld_incr] each
+  const int* terms_low = nullptr;    ///< reinsch, per chunk of sos_chunk_terms: theta <= pi/2 terms
+  const int* terms_plain = nullptr;  ///< reinsch, per chunk: one-word coefficient terms
+  std::int64_t ld_phase = 0, ld_incr = 0;
+  int terms = 0;                     ///< K, all chunks
+};
+
+/// The coefficients of one (term, realization) from its increment d (turns * 2^64): the numbers the
+/// CPU kernels compute per call (increment_sincos + reinsch_lambda). `standard`: reinsch theta <= pi/2.
+template <class T>
+GUSTMC_HD inline void column_coefficients(SosKernelId id, std::uint64_t d, bool standard, T* c0, T* c1,
+                                          T* c2, T* c3) {
+  double s = 0, c = 1;
+  if (id == SosKernelId::rotation) {
+    sincos_turns<double>(d, s, c);
+    *c0 = static_cast<T>(c);
+    *c1 = static_cast<T>(s);
+  } else if (id == SosKernelId::reinsch) {
+    sincos_turns<double>(d >> 1, s, c);
+    reinsch_lambda<T>(s, c, standard, *c0, *c1);
+    *c2 = static_cast<T>(s);
+    *c3 = static_cast<T>(c);
+  }
+}
+
+/// Samples [n0, n0 + rows) of one realization, all K terms (chunk by chunk, as the CPU), into
+/// base.out_f / base.out_d (this column's sample 0, rows base.ld apart). acc: rows + 1 entries ld_acc
+/// apart. Id: exact_simd, exact_libm (Hw sine), rotation or reinsch.
+template <SosKernelId Id, class T>
+GUSTMC_HD inline void sos_column_tile(const SosArgs& base, const SosColumn<T>& col, std::int64_t n0,
+                                      int rows, T* acc, std::int64_t ld_acc) {
+  const int rows_even = rows + (rows & 1);
+  for (int k0 = 0, chunk = 0; k0 < col.terms; k0 += sos_chunk_terms, ++chunk) {
+    SosArgs a = base;
+    a.lanes = 1;
+    a.terms = col.terms - k0 < sos_chunk_terms ? col.terms - k0 : sos_chunk_terms;
+    a.phase0 = col.phase0 + k0 * col.ld_phase;
+    a.dphase = col.dphase + k0 * col.ld_incr;
+    a.accumulate = base.accumulate || k0 > 0;
+    const std::int64_t co = static_cast<std::int64_t>(k0) * col.ld_incr;
+    for (int i = 0; i < rows_even; ++i) acc[i * ld_acc] = T(0);
+    if constexpr (Id == SosKernelId::rotation) {
+      RotationRun<T, 1> f;
+      f.a = &a;
+      f.cth = col.coef[0] + co;
+      f.sth = col.coef[1] + co;
+      f.set_strides(col.ld_phase, col.ld_incr, ld_acc);
+      f.acc = acc;
+      f.n0 = n0;
+      f.rows = rows_even;
+      f.run();
+    } else if constexpr (Id == SosKernelId::reinsch) {
+      a.terms_low = col.terms_low[chunk];
+      a.terms_plain = col.terms_plain[chunk];
+      ReinschRun<T, 1> f;
+      f.a = &a;
+      f.low.lam = f.low_split.lam = f.high.lam = col.coef[0] + co;
+      f.low.lam_lo = f.low_split.lam_lo = f.high.lam_lo = col.coef[1] + co;
+      f.low.sh = f.low_split.sh = f.high.sh = col.coef[2] + co;
+      f.low.ch = f.low_split.ch = f.high.ch = col.coef[3] + co;
+      f.set_strides(col.ld_phase, col.ld_incr, ld_acc);
+      f.acc = acc;
+      f.n0 = n0;
+      f.rows = rows_even;
+      f.run();
+    } else {
+      static_assert(Id == SosKernelId::exact_simd || Id == SosKernelId::exact_libm,
+                    "device form: exact_simd, exact_libm (Hw sine), rotation, reinsch");
+      ExactRun<T, 1, Id == SosKernelId::exact_libm> f;
+      f.a = &a;
+      f.set_strides(col.ld_phase, col.ld_incr, ld_acc);
+      f.acc = acc;
+      f.n0 = n0;
+      f.rows = rows_even;
+      f.run();
+    }
+    store_rows<T>(a, acc, ld_acc, 1, n0, rows);
   }
 }
 

@@ -13,8 +13,10 @@
 #include "gustmc/kernels/config.hpp"
 #include "gustmc/kernels/lane_math.hpp"
 
-#if defined(__CUDACC__)
+#if defined(__CUDA_ARCH__)
 #define GUSTMC_SOS_UNROLL _Pragma("unroll")
+#elif defined(__CUDACC__)
+#define GUSTMC_SOS_UNROLL  // nvcc's host pass: the host compiler would warn on "unroll"
 #elif defined(__GNUC__) && !defined(__clang__)
 #define GUSTMC_SOS_UNROLL _Pragma("GCC unroll 32")
 #elif defined(__clang__)
