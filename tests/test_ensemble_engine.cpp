@@ -3,9 +3,11 @@
 // known function of (seed, component, realization, sample).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -180,6 +182,105 @@ TEST(RunEnsemble, ProgressEndsAtTheTotal) {
   run_ensemble(g, o, sink);
   EXPECT_EQ(last, 50);
   EXPECT_EQ(total, 50);
+}
+
+/// Records prepare_rows calls (from the generating threads) and checks, at write_block, that
+/// they covered the block's realizations exactly once with final values.
+struct PrepareSink final : BlockSink {
+  PrepareSink(std::uint64_t seed, std::uint64_t first, std::vector<Component> comps)
+      : seed(seed), first(first), comps(std::move(comps)) {}
+  void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    const BatchView<float>& b) override {
+    bool values_ok = true;
+    for (Component c : comps)
+      for (std::int64_t n = 0; n < b.n_samples; ++n)
+        for (std::int64_t r = begin; r < end; ++r)
+          values_ok &= b[c][n * b.ld + r] ==
+                       pattern_value(seed, c, first + static_cast<std::uint64_t>(row + r), n);
+    std::lock_guard lock(mutex);
+    pending.push_back({row, begin, end});
+    all_values_final &= values_ok;
+  }
+  void write_block(std::int64_t row, std::int64_t count, const BatchView<float>&) override {
+    std::lock_guard lock(mutex);
+    std::vector<int> hits(static_cast<std::size_t>(count), 0);
+    std::vector<Range> rest;
+    for (const Range& p : pending) {
+      if (p.row != row) {
+        rest.push_back(p);  // the next block, prepared while this one is written
+        continue;
+      }
+      for (std::int64_t r = p.begin; r < p.end; ++r)
+        if (r >= 0 && r < count) ++hits[static_cast<std::size_t>(r)];
+        else out_of_block = true;
+    }
+    pending = rest;
+    once_each &= std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; });
+    ++blocks;
+  }
+  struct Range {
+    std::int64_t row, begin, end;
+  };
+  std::uint64_t seed, first;
+  std::vector<Component> comps;
+  std::mutex mutex;
+  std::vector<Range> pending;
+  bool all_values_final = true, once_each = true, out_of_block = false;
+  int blocks = 0;
+};
+
+TEST(RunEnsemble, PrepareRowsSeesEveryRealizationOnceFinalAndBeforeItsBlock) {
+  const PatternEnsemble g(kComps, 37, 5.0, 16);
+  for (std::int64_t block : {1, 16, 20, 48, 77})
+    for (int threads : {1, 2, 3}) {
+      PrepareSink sink(4, 7, kComps);
+      EnsembleRunOptions o;
+      o.seed = 4;
+      o.first_realization = 7;
+      o.realizations = 77;
+      o.block_realizations = block;
+      o.threads = threads;
+      run_ensemble(g, o, sink);
+      EXPECT_TRUE(sink.all_values_final) << block << " " << threads;
+      EXPECT_TRUE(sink.once_each) << block << " " << threads;
+      EXPECT_FALSE(sink.out_of_block) << block << " " << threads;
+      EXPECT_TRUE(sink.pending.empty()) << block << " " << threads;
+      EXPECT_EQ(sink.blocks, (77 + block - 1) / block);
+    }
+}
+
+TEST(RunEnsemble, MomentsAreTheOrderedSumsWhateverThreadsAndBlocks) {
+  // The definition: per realization, float64 sums in sample order; the realizations' sums added
+  // in realization order. Any other order changes the last bits, so equality is the test.
+  const std::int64_t R = 77, N = 41;
+  const PatternEnsemble g(kComps, N, 5.0, 16);
+  for (std::size_t c = 0; c < kComps.size(); ++c) {
+    double sum = 0, sum_squares = 0;
+    for (std::int64_t r = 0; r < R; ++r) {
+      double a = 0, b = 0;
+      for (std::int64_t n = 0; n < N; ++n) {
+        const double v = pattern_value(9, kComps[c], 5 + static_cast<std::uint64_t>(r), n);
+        a += v;
+        b += v * v;
+      }
+      sum += a;
+      sum_squares += b;
+    }
+    for (std::int64_t block : {1, 16, 20, 77})
+      for (int threads : {1, 2}) {
+        CaptureSink sink(R, N, kComps);
+        EnsembleRunOptions o;
+        o.seed = 9;
+        o.first_realization = 5;
+        o.realizations = R;
+        o.block_realizations = block;
+        o.threads = threads;
+        const EnsembleRunStats st = run_ensemble(g, o, sink);
+        EXPECT_EQ(st.moments[c].sum, sum) << block << " " << threads;
+        EXPECT_EQ(st.moments[c].sum_squares, sum_squares) << block << " " << threads;
+        EXPECT_EQ(st.moments[c].count, R * N);
+      }
+  }
 }
 
 TEST(AutoBlock, WholeChunksAndEnoughWorkPerThread) {

@@ -4,12 +4,14 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "ensemble_h5.hpp"
 #include "gustmc/ensemble_config.hpp"
+#include "gustmc/ensemble.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/hdf5_output.hpp"
 #include "gustmc/run_config.hpp"
@@ -198,6 +200,114 @@ TEST(Hdf5Output, CancelledRunLeavesNothing) {
                                    &cancel, [&](std::int64_t, std::int64_t) { cancel = true; }),
                Error);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+/// Writer options for the pattern: 150 rows of 125 samples, 128-row chunks (64 KiB).
+Hdf5WriterOptions pattern_writer(const std::string& path, std::vector<Component> comps) {
+  Hdf5WriterOptions wo;
+  wo.path = path;
+  wo.components = std::move(comps);
+  wo.realizations = 150;
+  wo.samples = 125;
+  wo.chunk_mib = 0.0625;
+  return wo;
+}
+
+/// Calls write_block (and prepare_rows for `prepared` of the blocks) directly, as another driver
+/// might: blocks that do not start or end on chunk boundaries, prepared in uneven pieces or not.
+void write_pattern_blocks(Hdf5EnsembleWriter& w, const std::vector<Component>& comps,
+                          const std::vector<std::int64_t>& sizes, const std::vector<int>& prepared) {
+  const PatternEnsemble gen(comps, 125, 4.0);
+  std::int64_t row = 0;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    EnsembleBuffer buf(gen, sizes[b]);
+    generate_parallel(gen, 11, static_cast<std::uint64_t>(row), sizes[b], buf.view(), 1);
+    if (prepared[b] == 1) {
+      for (std::int64_t r = 0; r < sizes[b]; r += 7)
+        w.prepare_rows(row, r, std::min(sizes[b], r + 7), buf.view());
+    } else if (prepared[b] == 2) {  // half of it only: write_block must redo the rest
+      w.prepare_rows(row, 0, sizes[b] / 2, buf.view());
+    }
+    w.write_block(row, sizes[b], buf.view());
+    row += sizes[b];
+  }
+}
+
+void expect_pattern(const std::string& path, const std::vector<Component>& comps) {
+  H5File f(path);
+  for (Component c : comps) {
+    const std::vector<float> v = f.read_floats(std::string(component_name(c)));
+    ASSERT_EQ(v.size(), 150u * 125);
+    for (std::int64_t r = 0; r < 150; ++r)
+      for (std::int64_t n = 0; n < 125; ++n)
+        ASSERT_EQ(v[r * 125 + n], pattern_value(11, c, r, n)) << component_name(c) << " " << r;
+  }
+}
+
+TEST(Hdf5Output, WholeChunksAtAlignedAddressesEdgeChunkPaddedWithZeros) {
+  TempDir dir;
+  const std::vector<Component> comps{Component::u, Component::r};
+  {
+    Hdf5EnsembleWriter w(pattern_writer(dir / "a.h5", comps));
+    ASSERT_EQ(w.chunk_rows(), 128);
+    write_pattern_blocks(w, comps, {128, 22}, {1, 1});  // one whole chunk, then the edge chunk
+    w.commit();
+  }
+  expect_pattern(dir / "a.h5", comps);
+  H5File f(dir / "a.h5");
+  for (Component c : comps) {
+    hid_t ds = H5Dopen2(f.id(), std::string(component_name(c)).c_str(), H5P_DEFAULT);
+    for (hsize_t k = 0; k < 2; ++k) {
+      const hsize_t offset[2] = {128 * k, 0};
+      unsigned mask = 0;
+      haddr_t addr = 0;
+      hsize_t size = 0;
+      ASSERT_GE(H5Dget_chunk_info_by_coord(ds, offset, &mask, &addr, &size), 0);
+      EXPECT_EQ(addr % 4096, 0u) << "chunk " << k;  // O_DIRECT-ready
+      EXPECT_EQ(size, 128u * 125 * 4);
+      // The raw edge chunk: rows 150..255 lie past the dataset and are zeros, not stale bytes.
+      if (k == 1) {
+        std::vector<float> raw(128 * 125, -1.0f);
+        uint32_t filters = 0;
+        ASSERT_GE(H5Dread_chunk(ds, H5P_DEFAULT, offset, &filters, raw.data()), 0);
+        EXPECT_EQ(raw[0], pattern_value(11, c, 128, 0));
+        EXPECT_EQ(raw[21 * 125 + 124], pattern_value(11, c, 149, 124));
+        EXPECT_TRUE(std::all_of(raw.begin() + 22 * 125, raw.end(), [](float x) { return x == 0; }));
+      }
+    }
+    H5Dclose(ds);
+  }
+}
+
+TEST(Hdf5Output, BlocksAcrossChunkBoundariesPreparedInPartsOrNotAtAll) {
+  TempDir dir;
+  const std::vector<Component> comps{Component::v, Component::w, Component::p};
+  // 50 + 100 rows: the first chunk [0, 128) is split across both blocks (through HDF5's chunk
+  // cache), the edge chunk [128, 150) lies within the second.
+  const std::vector<std::vector<std::int64_t>> splits{{50, 100}, {128, 22}, {1, 127, 5, 17}, {150}};
+  const std::vector<std::vector<int>> prep{{1, 0}, {2, 1}, {0, 2, 1, 0}, {2}};
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    std::string name = "s";
+    name += std::to_string(i);
+    name += ".h5";
+    const std::string path = dir / name;
+    Hdf5EnsembleWriter w(pattern_writer(path, comps));
+    write_pattern_blocks(w, comps, splits[i], prep[i]);
+    w.commit();
+    expect_pattern(path, comps);
+  }
+}
+
+TEST(Hdf5Output, DeflateAndShuffleFromPreparedAndUnpreparedBlocks) {
+  TempDir dir;
+  const std::vector<Component> comps{Component::u, Component::q};
+  Hdf5WriterOptions wo = pattern_writer(dir / "z.h5", comps);
+  wo.compression = Compression::deflate;
+  wo.shuffle = true;
+  Hdf5EnsembleWriter w(wo);
+  write_pattern_blocks(w, comps, {64, 50, 36}, {1, 0, 2});
+  w.commit();
+  expect_pattern(dir / "z.h5", comps);
 }
 
 TEST(Hdf5Output, ForeignFilesAreRejectedByTheVersionCheck) {

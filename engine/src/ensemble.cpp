@@ -12,6 +12,7 @@
 #include <new>
 #include <numeric>
 #include <thread>
+#include <time.h>
 
 #include "gustmc/error.hpp"
 
@@ -26,6 +27,29 @@ int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_max_th
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// CPU time of the calling thread [s]: what a piece of work costs whatever else shares the core.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// sum1[r] = sum over n of x[n][r], sum2[r] = sum of x^2 (float64, in sample order) for
+/// r in [r0, r1) (a granule, just generated): the sums stay in L1 and the loop over r vectorizes.
+void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples, std::int64_t r0,
+                         std::int64_t r1, double* sum1, double* sum2) {
+  std::fill(sum1 + r0, sum1 + r1, 0.0);
+  std::fill(sum2 + r0, sum2 + r1, 0.0);
+  for (std::int64_t n = 0; n < n_samples; ++n) {
+    const float* row = x + n * ld;
+    for (std::int64_t r = r0; r < r1; ++r) {
+      const double v = row[r];
+      sum1[r] += v;
+      sum2[r] += v * v;
+    }
+  }
 }
 
 }  // namespace
@@ -114,15 +138,23 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
                            ? options.block_realizations
                            : auto_block_realizations(generator, 1, options.threads);
   block = std::min(block, total);
+  const int threads = resolve_threads(options.threads);
+  const std::int64_t g = realization_granule(generator);
 
   EnsembleRunStats stats;
   stats.block_realizations = block;
   for (Component c : generator.components()) stats.moments.push_back({c});
+  const std::size_t C = stats.moments.size();
 
   EnsembleBuffer buffers[2] = {EnsembleBuffer(generator, block), EnsembleBuffer(generator, block)};
   stats.buffer_bytes = buffers[0].bytes() + buffers[1].bytes();
+  // Per-realization sums [component][realization] of the block being generated: each is summed
+  // in sample order by the thread that generated the realization, and the block's sums are added
+  // to the totals in realization order, so the moments depend only on the data.
+  std::vector<double> s1(C * static_cast<std::size_t>(block)), s2(s1.size());
 
-  // Hand-off: the calling thread fills buffer b % 2 and queues it; the writer drains in order.
+  // Hand-off: the calling thread's team fills buffer b % 2 and queues it; the writer drains in
+  // order.
   struct Job {
     int buffer;
     std::int64_t row, count;
@@ -137,7 +169,6 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   double write_s = 0;
 
   std::thread writer([&] {
-    std::vector<double> acc;
     for (;;) {
       Job job;
       {
@@ -149,30 +180,7 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
       }
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        const BatchView<float>& v = buffers[job.buffer].view();
-        // Per-realization accumulators (independent across r, so the loop vectorizes), summed
-        // in realization order: the moments depend only on the data and the block size.
-        acc.assign(2 * static_cast<std::size_t>(job.count), 0.0);
-        for (ComponentMoments& m : stats.moments) {
-          std::fill(acc.begin(), acc.end(), 0.0);
-          double* s1 = acc.data();
-          double* s2 = acc.data() + job.count;
-          const float* base = v[m.component];
-          for (std::int64_t n = 0; n < v.n_samples; ++n) {
-            const float* row = base + n * v.ld;
-            for (std::int64_t r = 0; r < job.count; ++r) {
-              const double x = row[r];
-              s1[r] += x;
-              s2[r] += x * x;
-            }
-          }
-          for (std::int64_t r = 0; r < job.count; ++r) {
-            m.sum += s1[r];
-            m.sum_squares += s2[r];
-          }
-          m.count += job.count * v.n_samples;
-        }
-        sink.write_block(job.row, job.count, v);
+        sink.write_block(job.row, job.count, buffers[job.buffer].view());
         write_s += seconds_since(t0);
         written += job.count;
       } catch (...) {
@@ -189,13 +197,15 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   });
 
   std::exception_ptr failure;
-  bool cancelled = false;
+  std::atomic<bool> cancelled{false};
   try {
     for (std::int64_t row = 0, b = 0; row < total; row += block, ++b) {
       const int idx = static_cast<int>(b % 2);
       {
+        const auto t0 = std::chrono::steady_clock::now();
         std::unique_lock lock(mutex);
         cv.wait(lock, [&] { return !busy[idx] || stop; });
+        stats.wait_s += seconds_since(t0);
         if (stop) break;
       }
       if (options.cancel && options.cancel->load()) {
@@ -203,22 +213,65 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
         break;
       }
       const std::int64_t count = std::min(block, total - row);
+      const std::int64_t granules = (count + g - 1) / g;
+      const BatchView<float> view = buffers[idx].view();
+      const std::uint64_t first = options.first_realization + static_cast<std::uint64_t>(row);
       const auto t0 = std::chrono::steady_clock::now();
-      // The block is generated in slices of a few granules per thread, so that a cancel request
-      // is honoured within a slice, not a whole block (the bits do not depend on the slicing).
-      const std::int64_t slice = 4 * resolve_threads(options.threads) * realization_granule(generator);
-      for (std::int64_t s0 = 0; s0 < count && !cancelled; s0 += slice) {
-        BatchView<float> v = buffers[idx].view();
-        for (auto& p : v.component)
-          if (p) p += s0;
-        v.n_realizations = std::min(slice, count - s0);
-        generate_parallel(generator, options.seed,
-                          options.first_realization + static_cast<std::uint64_t>(row + s0),
-                          v.n_realizations, v, options.threads);
-        cancelled = options.cancel && options.cancel->load();
+      std::exception_ptr block_failure;
+      std::atomic<bool> failed{false};
+      double kernel_s = 0, moments_s = 0, prepare_s = 0;
+      // One team per block, one granule per work item: the dynamic schedule balances threads
+      // that the writer or the kernel's page-cache work slows down, and a cancel request is
+      // honoured within a granule. Nested parallel regions inside generate() run serially.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(std::min<std::int64_t>(threads, granules))) \
+    reduction(+ : kernel_s, moments_s, prepare_s)
+      for (std::int64_t j = 0; j < granules; ++j) {
+        if (failed.load(std::memory_order_relaxed) || cancelled.load(std::memory_order_relaxed))
+          continue;
+        if (options.cancel && options.cancel->load()) {
+          cancelled = true;
+          continue;
+        }
+        try {
+          const std::int64_t r0 = j * g, r1 = std::min(count, r0 + g);
+          BatchView<float> sub = view;
+          for (auto& p : sub.component)
+            if (p) p += r0;
+          sub.n_realizations = g;
+          const double t0 = thread_cpu_s();
+          generator.generate(options.seed, first + static_cast<std::uint64_t>(r0), g, sub);
+          const double t1 = thread_cpu_s();
+          for (std::size_t c = 0; c < C; ++c)
+            realization_moments(view[stats.moments[c].component], view.ld, view.n_samples, r0, r1,
+                                s1.data() + c * static_cast<std::size_t>(block),
+                                s2.data() + c * static_cast<std::size_t>(block));
+          const double t2 = thread_cpu_s();
+          sink.prepare_rows(row, r0, r1, view);
+          kernel_s += t1 - t0;
+          moments_s += t2 - t1;
+          prepare_s += thread_cpu_s() - t2;
+        } catch (...) {
+#pragma omp critical(gustmc_run_failure)
+          if (!block_failure) block_failure = std::current_exception();
+          failed = true;
+        }
       }
+      if (block_failure) std::rethrow_exception(block_failure);
       if (cancelled) break;
+      for (std::size_t c = 0; c < C; ++c) {
+        ComponentMoments& m = stats.moments[c];
+        const double* a1 = s1.data() + c * static_cast<std::size_t>(block);
+        const double* a2 = s2.data() + c * static_cast<std::size_t>(block);
+        for (std::int64_t r = 0; r < count; ++r) {
+          m.sum += a1[r];
+          m.sum_squares += a2[r];
+        }
+        m.count += count * view.n_samples;
+      }
       stats.generate_s += seconds_since(t0);
+      stats.kernel_cpu_s += kernel_s;
+      stats.moments_s += moments_s;
+      stats.prepare_s += prepare_s;
       {
         std::lock_guard lock(mutex);
         busy[idx] = true;

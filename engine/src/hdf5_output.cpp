@@ -5,11 +5,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#endif
 
 #include "gustmc/error.hpp"
 
@@ -143,7 +151,71 @@ void fsync_path(const std::string& path, int flags) {
   if (rc != 0 && err != EINVAL) fail("fsync of '" + path + "' failed", err);
 }
 
+/// O_DIRECT needs the buffer, the file offset and the length aligned to the device's logical
+/// block; 4096 covers every current device (and the page size of the buffers).
+constexpr std::size_t kDirectAlign = 4096;
+
+std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+/// pwrite of all `bytes` (a short write is continued). Returns 0 or the errno of the failure.
+int pwrite_all(int fd, const void* data, std::size_t bytes, std::uint64_t offset) {
+  const char* p = static_cast<const char*>(data);
+  while (bytes > 0) {
+    const ssize_t n = ::pwrite(fd, p, bytes, static_cast<off_t>(offset));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (n == 0) return EIO;
+    p += n, bytes -= static_cast<std::size_t>(n), offset += static_cast<std::uint64_t>(n);
+  }
+  return 0;
+}
+
+/// [sample][ld] -> [realization][sample] for realizations [r0, r0 + rows) of `src` (rows <= 16),
+/// row i going to dst[i][0 .. N). 4 x 4 SSE2 transposes: each source line (16 realizations, one
+/// cache line) is read once and every destination row is written sequentially.
+void transpose_rows(const float* src, std::int64_t ld, std::int64_t N, std::int64_t r0,
+                    std::int64_t rows, float* const* dst) {
+  std::int64_t n = 0;
+#if defined(__SSE2__)
+  const std::int64_t quads = rows / 4 * 4;
+  if (quads > 0)
+    for (; n + 4 <= N; n += 4) {
+      const float* s0 = src + n * ld + r0;
+      for (std::int64_t i = 0; i < quads; i += 4) {
+        __m128 a0 = _mm_loadu_ps(s0 + i), a1 = _mm_loadu_ps(s0 + ld + i);
+        __m128 a2 = _mm_loadu_ps(s0 + 2 * ld + i), a3 = _mm_loadu_ps(s0 + 3 * ld + i);
+        _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
+        _mm_storeu_ps(dst[i] + n, a0);
+        _mm_storeu_ps(dst[i + 1] + n, a1);
+        _mm_storeu_ps(dst[i + 2] + n, a2);
+        _mm_storeu_ps(dst[i + 3] + n, a3);
+      }
+      for (std::int64_t i = quads; i < rows; ++i)
+        for (std::int64_t k = 0; k < 4; ++k) dst[i][n + k] = s0[k * ld + i];
+    }
+#endif
+  for (; n < N; ++n)
+    for (std::int64_t i = 0; i < rows; ++i) dst[i][n] = src[n * ld + r0 + i];
+}
+
 }  // namespace
+
+/// The transposed copy of one block, laid out as the file's chunks: component c, chunk k (counted
+/// from the block's first chunk), row i of that chunk at data + (c * chunks + k) * stride + i * N.
+/// With direct chunk writes the stride is the chunk rounded up to kDirectAlign, so every chunk
+/// starts aligned for O_DIRECT.
+struct Staging {
+  struct Free {
+    void operator()(float* p) const noexcept { std::free(p); }
+  };
+  std::int64_t row = -1;  ///< first row of the block it holds; -1 = free
+  std::int64_t chunk0 = 0, chunks = 0;
+  std::atomic<std::int64_t> prepared{0};  ///< rows transposed by prepare_rows
+  std::unique_ptr<float, Free> data;
+  std::size_t capacity = 0;  ///< floats
+};
 
 struct Hdf5EnsembleWriter::Impl {
   Hdf5WriterOptions options;
@@ -152,9 +224,36 @@ struct Hdf5EnsembleWriter::Impl {
   hsize_t chunk[2] = {1, 1};
   Handle file, generator_group;
   Handle datasets[6];
-  std::vector<float> transposed;  // one component of one block, [realization][sample]
+
+  // Rows per chunk along the staging layout (1 when a row is split across column chunks) and
+  // the floats between consecutive chunks there.
+  std::int64_t stage_rows = 1;
+  std::size_t stage_stride = 0;
+  // Uncompressed whole-row chunks, allocated at creation: the writer puts each whole chunk at its
+  // file address itself (O_DIRECT when the file system allows it: no copy into the page cache,
+  // which on this VM costs as much CPU as generating the data), HDF5 writes only the metadata.
+  bool direct_chunks = false;
+  std::vector<std::uint64_t> chunk_address[6];  ///< [component][chunk index along rows]
+  int direct_fd = -1, plain_fd = -1;
+  std::mutex staging_mutex;
+  std::vector<std::unique_ptr<Staging>> staging;
+
+  Staging* find_or_acquire(std::int64_t row, std::int64_t rows);
+  void transpose_into(Staging& st, const BatchView<float>& block, std::int64_t row,
+                      std::int64_t begin, std::int64_t end);
+  float* stage_row(Staging& st, std::size_t component_index, std::int64_t abs_row) const {
+    const std::int64_t k = abs_row / stage_rows - st.chunk0;
+    return st.data.get() +
+           (component_index * static_cast<std::size_t>(st.chunks) + static_cast<std::size_t>(k)) *
+               stage_stride +
+           static_cast<std::size_t>(abs_row % stage_rows) * static_cast<std::size_t>(options.samples);
+  }
+  void write_chunk(std::size_t component_index, Component c, std::int64_t chunk_index,
+                   const float* data, std::int64_t row, std::int64_t count);
 
   ~Impl() {
+    if (direct_fd >= 0) ::close(direct_fd);
+    if (plain_fd >= 0) ::close(plain_fd);
     if (committed) return;
     for (Handle& d : datasets) d.reset();
     generator_group.reset();
@@ -162,6 +261,69 @@ struct Hdf5EnsembleWriter::Impl {
     if (!temp_path.empty()) ::unlink(temp_path.c_str());
   }
 };
+
+Staging* Hdf5EnsembleWriter::Impl::find_or_acquire(std::int64_t row, std::int64_t rows) {
+  std::lock_guard lock(staging_mutex);
+  for (auto& st : staging)
+    if (st->row == row) return st.get();
+  Staging* st = nullptr;
+  for (auto& s : staging)
+    if (s->row < 0) st = s.get();
+  if (!st) st = staging.emplace_back(std::make_unique<Staging>()).get();
+  const std::int64_t last = std::min(row + rows, options.realizations) - 1;
+  st->chunk0 = row / stage_rows;
+  st->chunks = last / stage_rows - st->chunk0 + 1;
+  const std::size_t need =
+      options.components.size() * static_cast<std::size_t>(st->chunks) * stage_stride;
+  if (need > st->capacity) {
+    st->data.reset();
+    void* p = std::aligned_alloc(kDirectAlign, round_up(need * sizeof(float), kDirectAlign));
+    if (!p) throw std::bad_alloc();
+    st->data.reset(static_cast<float*>(p));
+    st->capacity = need;
+  }
+  st->prepared = 0;
+  st->row = row;
+  return st;
+}
+
+void Hdf5EnsembleWriter::Impl::transpose_into(Staging& st, const BatchView<float>& block,
+                                              std::int64_t row, std::int64_t begin,
+                                              std::int64_t end) {
+  float* dst[16];
+  for (std::size_t ci = 0; ci < options.components.size(); ++ci) {
+    const float* src = block[options.components[ci]];
+    for (std::int64_t r0 = begin; r0 < end; r0 += 16) {
+      const std::int64_t rows = std::min<std::int64_t>(16, end - r0);
+      for (std::int64_t i = 0; i < rows; ++i) dst[i] = stage_row(st, ci, row + r0 + i);
+      transpose_rows(src, block.ld, options.samples, r0, rows, dst);
+    }
+  }
+}
+
+void Hdf5EnsembleWriter::Impl::write_chunk(std::size_t component_index, Component c,
+                                           std::int64_t chunk_index, const float* data,
+                                           std::int64_t row, std::int64_t count) {
+  const std::size_t bytes = chunk[0] * chunk[1] * sizeof(float);
+  const std::uint64_t addr = chunk_address[component_index][static_cast<std::size_t>(chunk_index)];
+  std::size_t head = 0;
+  int err = 0;
+  if (direct_fd >= 0 && addr % kDirectAlign == 0) {
+    head = bytes / kDirectAlign * kDirectAlign;
+    err = head ? pwrite_all(direct_fd, data, head, addr) : 0;
+    if (err == EINVAL) {
+      // The file system refuses this alignment after all: buffered writes from now on.
+      ::close(direct_fd);
+      direct_fd = -1;
+      head = 0, err = 0;
+    }
+  }
+  if (!err && head < bytes) err = pwrite_all(plain_fd, data + head / sizeof(float), bytes - head, addr + head);
+  if (err)
+    fail("writing realizations [" + std::to_string(row) + ", " + std::to_string(row + count) +
+             ") of '" + std::string(component_name(c)) + "' to '" + temp_path + "' failed",
+         err);
+}
 
 Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -192,9 +354,6 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
     }
     ::close(fd);
   }
-  m.file = checked(H5Fcreate(m.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                   "cannot create HDF5 file '" + m.temp_path + "'");
-
   // Chunks: whole rows (all samples of a realization) when a row fits the target; rows per chunk a
   // multiple of the engine's granule, so every block the engine writes covers whole chunks.
   const std::int64_t row_bytes = options.samples * static_cast<std::int64_t>(sizeof(float));
@@ -212,10 +371,30 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
   const std::size_t chunk_bytes = m.chunk[0] * m.chunk[1] * sizeof(float);
   const std::size_t chunks_across =
       (static_cast<std::size_t>(options.samples) + m.chunk[1] - 1) / m.chunk[1];
+  m.direct_chunks = options.compression == Compression::none &&
+                    m.chunk[1] == static_cast<hsize_t>(options.samples);
+  m.stage_rows = m.chunk[1] == static_cast<hsize_t>(options.samples)
+                     ? static_cast<std::int64_t>(m.chunk[0])
+                     : 1;
+  m.stage_stride = static_cast<std::size_t>(m.stage_rows * options.samples);
+  if (m.direct_chunks) m.stage_stride = round_up(chunk_bytes, kDirectAlign) / sizeof(float);
+
+  // Chunks of the direct path start on kDirectAlign boundaries (metadata stays unaligned; the
+  // gaps cost < 4 KiB per chunk).
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (m.direct_chunks)
+    check(H5Pset_alignment(fapl.get(), std::min<hsize_t>(chunk_bytes, 65536), kDirectAlign),
+          "cannot set the chunk alignment");
+  m.file = checked(H5Fcreate(m.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                   "cannot create HDF5 file '" + m.temp_path + "'");
 
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   check(H5Pset_chunk(dcpl.get(), 2, m.chunk), "cannot set the chunk shape");
   check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), "cannot set the fill time");
+  // Every chunk gets its file space now (nothing is written: no fill), so its address is known
+  // before the data arrives.
+  if (m.direct_chunks)
+    check(H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY), "cannot set the allocation time");
   if (options.compression == Compression::deflate) {
     if (options.shuffle) check(H5Pset_shuffle(dcpl.get()), "cannot enable shuffle");
     check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(options.deflate_level)),
@@ -235,6 +414,35 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
         checked(H5Dcreate2(m.file.get(), name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
                            dcpl.get(), dapl.get()),
                 H5Dclose, "cannot create dataset '" + name + "'");
+  }
+  if (m.direct_chunks) {
+    const std::int64_t n_chunks =
+        (options.realizations + static_cast<std::int64_t>(m.chunk[0]) - 1) /
+        static_cast<std::int64_t>(m.chunk[0]);
+    for (std::size_t ci = 0; ci < options.components.size() && m.direct_chunks; ++ci) {
+      const hid_t ds = m.datasets[static_cast<int>(options.components[ci])].get();
+      auto& table = m.chunk_address[ci];
+      table.resize(static_cast<std::size_t>(n_chunks));
+      for (std::int64_t k = 0; k < n_chunks; ++k) {
+        const hsize_t offset[2] = {static_cast<hsize_t>(k) * m.chunk[0], 0};
+        unsigned mask = 0;
+        haddr_t addr = HADDR_UNDEF;
+        hsize_t size = 0;
+        if (H5Dget_chunk_info_by_coord(ds, offset, &mask, &addr, &size) < 0 || addr == HADDR_UNDEF ||
+            size != chunk_bytes) {
+          m.direct_chunks = false;  // not the layout expected: HDF5 writes the chunks itself
+          break;
+        }
+        table[static_cast<std::size_t>(k)] = addr;
+      }
+    }
+  }
+  if (!m.direct_chunks) m.stage_stride = static_cast<std::size_t>(m.stage_rows * options.samples);
+  if (m.direct_chunks) {
+    m.plain_fd = ::open(m.temp_path.c_str(), O_WRONLY);
+    if (m.plain_fd < 0) fail("cannot open '" + m.temp_path + "' for writing", errno);
+    // tmpfs and some network file systems refuse O_DIRECT: buffered writes then.
+    m.direct_fd = ::open(m.temp_path.c_str(), O_WRONLY | O_DIRECT);
   }
   m.generator_group = checked(
       H5Gcreate2(m.file.get(), "generator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -270,6 +478,17 @@ void Hdf5EnsembleWriter::write_component_attributes(Component c,
   for (const Attribute& a : attributes) write_attribute(ds.get(), a, false);
 }
 
+void Hdf5EnsembleWriter::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                                      const BatchView<float>& block) {
+  Impl& m = *impl_;
+  if (row < 0 || begin < 0 || end <= begin || row + end > m.options.realizations ||
+      block.n_samples != m.options.samples)
+    return;  // write_block reports it
+  Staging* st = m.find_or_acquire(row, std::max(block.n_realizations, end));
+  m.transpose_into(*st, block, row, begin, end);
+  st->prepared += end - begin;
+}
+
 void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
                                      const BatchView<float>& block) {
   Impl& m = *impl_;
@@ -278,60 +497,90 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
     throw Error(Errc::invalid_input, "block",
                 "rows [" + std::to_string(row) + ", " + std::to_string(row + count) +
                     ") do not fit the datasets");
-  m.transposed.resize(static_cast<std::size_t>(count * N));
-  for (Component c : m.options.components) {
-    const float* src = block[c];
-    float* dst = m.transposed.data();
-    // SoA [sample][ld] -> [realization][sample], in 32 x 32 tiles so both sides stay in cache.
-    constexpr std::int64_t T = 32;
-    for (std::int64_t n0 = 0; n0 < N; n0 += T) {
-      const std::int64_t n1 = std::min(N, n0 + T);
-      for (std::int64_t r0 = 0; r0 < count; r0 += T) {
-        const std::int64_t r1 = std::min(count, r0 + T);
-        for (std::int64_t n = n0; n < n1; ++n)
-          for (std::int64_t r = r0; r < r1; ++r) dst[r * N + n] = src[n * block.ld + r];
-      }
+  Staging* st = m.find_or_acquire(row, count);
+  // Released whatever happens, so a later block finds a free buffer.
+  struct Release {
+    Impl& m;
+    Staging* st;
+    ~Release() {
+      std::lock_guard lock(m.staging_mutex);
+      st->row = -1;
+      st->prepared = 0;
     }
+  } release{m, st};
+  // Not (fully) prepared by the engine's threads: transpose here.
+  if (st->prepared.load() != count) m.transpose_into(*st, block, row, 0, count);
+
+  const std::int64_t cr = static_cast<std::int64_t>(m.chunk[0]);
+  const std::int64_t R = m.options.realizations;
+  for (std::size_t ci = 0; ci < m.options.components.size(); ++ci) {
+    const Component c = m.options.components[ci];
     const hid_t ds = m.datasets[static_cast<int>(c)].get();
     auto failed = [&] {
       fail("writing realizations [" + std::to_string(row) + ", " + std::to_string(row + count) +
                ") of '" + std::string(component_name(c)) + "' to '" + m.temp_path + "' failed",
            errno ? errno : EIO);
     };
-    // Whole chunks of an unfiltered dataset go straight to the file (H5Dwrite_chunk): the
-    // transposed rows already are the chunk's bytes, so neither the chunk cache nor the
-    // type-conversion path copies them again. The rest (an edge chunk, a block that does not
-    // start on a chunk boundary) goes through H5Dwrite and the sized chunk cache.
+    // Rows [r, r1) from the staging buffer through HDF5 (its chunk cache holds a partly filled
+    // chunk until the next block completes it).
+    auto hdf5_rows = [&](std::int64_t r, std::int64_t r1) {
+      const hsize_t start[2] = {static_cast<hsize_t>(r), 0};
+      const hsize_t shape[2] = {static_cast<hsize_t>(r1 - r), static_cast<hsize_t>(N)};
+      Handle mem(H5Screate_simple(2, shape, nullptr), H5Sclose);
+      Handle file_space(H5Dget_space(ds), H5Sclose);
+      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, shape, nullptr),
+            "cannot select rows");
+      errno = 0;
+      if (H5Dwrite(ds, H5T_NATIVE_FLOAT, mem.get(), file_space.get(), H5P_DEFAULT,
+                   m.stage_row(*st, ci, r)) < 0)
+        failed();
+    };
+    if (m.direct_chunks) {
+      // Whole chunks (the last one of the dataset may stop at R) straight to their addresses;
+      // a chunk the block covers only in part goes through HDF5.
+      for (std::int64_t k = row / cr; k * cr < row + count; ++k) {
+        const std::int64_t c0 = k * cr, c1 = std::min((k + 1) * cr, R);
+        if (c0 >= row && c1 <= row + count) {
+          float* data = m.stage_row(*st, ci, c0);
+          // Rows past the dataset's end in its edge chunk: zeros, so the file's bytes are
+          // deterministic.
+          if (c1 - c0 < cr)
+            std::memset(data + (c1 - c0) * N, 0,
+                        static_cast<std::size_t>((cr - (c1 - c0)) * N) * sizeof(float));
+          m.write_chunk(ci, c, k, data, row, count);
+        } else {
+          hdf5_rows(std::max(c0, row), std::min(c1, row + count));
+        }
+      }
+      continue;
+    }
+    // Filtered or column-split chunks: the staging rows are contiguous (stride = chunk), so
+    // whole chunks of an unfiltered dataset still go by H5Dwrite_chunk and the rest by H5Dwrite
+    // through the sized chunk cache.
     std::int64_t r = row;
-    const std::int64_t cr = static_cast<std::int64_t>(m.chunk[0]);
     if (m.options.compression == Compression::none && m.chunk[1] == static_cast<hsize_t>(N)) {
       for (; r % cr == 0 && r + cr <= row + count; r += cr) {
         const hsize_t offset[2] = {static_cast<hsize_t>(r), 0};
         errno = 0;
-        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset, static_cast<std::size_t>(cr * N) * sizeof(float),
-                           dst + (r - row) * N) < 0)
+        if (H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset,
+                           static_cast<std::size_t>(cr * N) * sizeof(float),
+                           m.stage_row(*st, ci, r)) < 0)
           failed();
       }
     }
-    if (r < row + count) {
-      const hsize_t rest_start[2] = {static_cast<hsize_t>(r), 0};
-      const hsize_t rest[2] = {static_cast<hsize_t>(row + count - r), static_cast<hsize_t>(N)};
-      Handle rest_mem(H5Screate_simple(2, rest, nullptr), H5Sclose);
-      Handle file_space(H5Dget_space(ds), H5Sclose);
-      check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, rest_start, nullptr, rest, nullptr),
-            "cannot select rows");
-      errno = 0;
-      if (H5Dwrite(ds, H5T_NATIVE_FLOAT, rest_mem.get(), file_space.get(), H5P_DEFAULT,
-                   dst + (r - row) * N) < 0)
-        failed();
-    }
+    // Rows of one contiguous stretch of the staging buffer (its chunks follow each other
+    // without gaps here).
+    if (r < row + count) hdf5_rows(r, row + count);
   }
-  // Start the write-back of what is on the file so far without waiting for it (Linux
-  // sync_file_range), so that the final fsync finds little left and the disk works while the next
-  // blocks are generated, instead of all at the end.
-  if (m.options.fsync) {
+  // Start the write-back of what went through the page cache without waiting for it (Linux
+  // sync_file_range), so that the final fsync finds little left and the disk works while the
+  // next blocks are generated, instead of all at the end. Direct chunk writes are on the device
+  // already.
+  if (m.options.fsync && (!m.direct_chunks || m.direct_fd < 0)) {
     void* handle = nullptr;
-    if (H5Fget_vfd_handle(m.file.get(), H5P_DEFAULT, &handle) >= 0 && handle)
+    if (m.direct_chunks)
+      ::sync_file_range(m.plain_fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+    else if (H5Fget_vfd_handle(m.file.get(), H5P_DEFAULT, &handle) >= 0 && handle)
       ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);
   }
 }
@@ -339,6 +588,11 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
 void Hdf5EnsembleWriter::commit() {
   Impl& m = *impl_;
   bool ok = true;
+  for (int* fd : {&m.direct_fd, &m.plain_fd})
+    if (*fd >= 0) {
+      ok &= ::close(*fd) == 0;
+      *fd = -1;
+    }
   for (Handle& d : m.datasets) ok &= d.close();
   ok &= m.generator_group.close();
   errno = 0;
@@ -384,6 +638,8 @@ std::int64_t check_ensemble_file(const std::string& path) {
 }  // namespace gustmc
 
 // ---- the whole job ----------------------------------------------------------------------------
+#include <future>
+
 #include "gustmc/ensemble_config.hpp"
 #include "gustmc/version.hpp"
 
@@ -393,6 +649,7 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
                                          const EnsembleGenerator& generator,
                                          const std::atomic<bool>* cancel,
                                          std::function<void(std::int64_t, std::int64_t)> progress) {
+  const auto t_setup = std::chrono::steady_clock::now();
   Hdf5WriterOptions wo;
   wo.path = config.output.path;
   wo.components = generator.components();
@@ -458,10 +715,26 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
   ro.cancel = cancel;
   ro.progress = std::move(progress);
   EnsembleWriteSummary out;
-  out.stats = run_ensemble(generator, ro, writer);
+  out.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+  // The targets integrate each component's spectrum (tens of ms each): computed beside the run
+  // instead of after it, where they would be a serial tail.
+  auto targets = std::async(std::launch::async, [&config, comps = wo.components] {
+    std::vector<double> t;
+    for (Component c : comps) t.push_back(target_sigma(config, c));
+    return t;
+  });
+  try {
+    out.stats = run_ensemble(generator, ro, writer);
+  } catch (...) {
+    targets.wait();
+    throw;
+  }
+  const auto t_finish = std::chrono::steady_clock::now();
+  const std::vector<double> sigma_targets = targets.get();
 
   for (const ComponentMoments& m : out.stats.moments) {
-    const double target = target_sigma(config, m.component);
+    const auto it = std::find(wo.components.begin(), wo.components.end(), m.component);
+    const double target = sigma_targets[static_cast<std::size_t>(it - wo.components.begin())];
     out.sigma_target.push_back(target);
     writer.write_component_attributes(
         m.component, {{"units", std::string(component_unit(m.component))},
@@ -475,6 +748,7 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
   out.chunk_rows = writer.chunk_rows();
   out.chunk_columns = writer.chunk_columns();
   writer.commit();
+  out.finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_finish).count();
   out.path = config.output.path;
   std::error_code ec;
   out.file_bytes = std::filesystem::file_size(out.path, ec);

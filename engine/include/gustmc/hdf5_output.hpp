@@ -47,7 +47,9 @@ struct Hdf5WriterOptions {
 };
 
 /// Writes blocks of realizations (SoA, as the generator produced them) transposed into
-/// [realization][sample] datasets, each block one H5Dwrite per component over whole chunks.
+/// [realization][sample] datasets, whole chunks at a time. Memory: two staging blocks (the
+/// transposed copy of the block being written and of the one being generated) and the chunk
+/// caches.
 class Hdf5EnsembleWriter final : public BlockSink {
  public:
   /// Checks the target (existing file without force, unwritable directory) and creates the
@@ -67,6 +69,13 @@ class Hdf5EnsembleWriter final : public BlockSink {
   /// Per-dataset attributes (units, sigma_target, sigma_hat).
   void write_component_attributes(Component c, const std::vector<Attribute>& attributes);
 
+  /// Transposes realizations [begin, end) of the block into the chunk layout (on the engine's
+  /// generating threads, cache-hot); write_block then only writes. Thread-safe for disjoint ranges.
+  void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    const BatchView<float>& block) override;
+  /// Writes the block's rows: transposes whatever prepare_rows did not, then whole chunks of an
+  /// uncompressed dataset straight to their (early-allocated, 4 KiB-aligned) file addresses, with
+  /// O_DIRECT where the file system allows it, and the rest through H5Dwrite and the chunk cache.
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
 
   /// Closes, fsyncs (file and directory), renames onto `path`. Throws on any failure (the
@@ -85,6 +94,8 @@ struct EnsembleWriteSummary {
   std::int64_t chunk_rows = 0, chunk_columns = 0;
   std::uint64_t file_bytes = 0;
   std::vector<double> sigma_target;  ///< per stats.moments entry, from the spectrum
+  double setup_s = 0;   ///< creating the file, its datasets (chunks allocated) and attributes
+  double finish_s = 0;  ///< after the last block: sigma attributes, close, fsync, rename
 };
 
 /// The whole `gustmc run` job as a library call: builds the writer for `config.output`, records
