@@ -38,6 +38,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Random123 REQUIRED)               # cmake/FindRandom123.cmake (header-only, no config)
+find_package(FFTW3F REQUIRED)                  # cmake/FindFFTW3F.cmake: batched Welch periodograms
 find_package(Threads REQUIRED)
 if(GUSTMC_BUILD_TESTS)
   find_package(GTest REQUIRED)

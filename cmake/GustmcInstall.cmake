@@ -27,4 +27,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gustmcConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gustmcConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/gustmcConfigVersion.cmake
               cmake/FindRandom123.cmake
+              cmake/FindFFTW3F.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gustmc)

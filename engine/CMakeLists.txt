@@ -13,7 +13,8 @@ target_include_directories(gustmc_engine PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gustmc_engine
   PUBLIC gustmc_kernels OpenMP::OpenMP_CXX Threads::Threads
-  PRIVATE Eigen3::Eigen Boost::headers hdf5::hdf5 tomlplusplus::tomlplusplus Random123::Random123)
+  PRIVATE Eigen3::Eigen Boost::headers hdf5::hdf5 tomlplusplus::tomlplusplus Random123::Random123
+          FFTW3::fftw3f)
 if(GUSTMC_CUDA)
   target_link_libraries(gustmc_engine PUBLIC gustmc_kernels_cuda)
 endif()

@@ -15,7 +15,7 @@ using namespace gustmc;
 namespace {
 
 constexpr double sigma = 2.0, rho = 0.9, dx = 5.0;
-constexpr std::int64_t n = 8192, R = 64, ld = 64;
+constexpr std::int64_t n = 8192, R = 64, ld = 80;  // padded: blocks are read in groups of 16
 
 // SoA block [sample][ld] of R independent AR(1) records, stationary start, fixed seed.
 std::vector<float> make_block(std::uint64_t seed) {

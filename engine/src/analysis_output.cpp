@@ -212,6 +212,8 @@ FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<st
                            : std::max<std::int64_t>(16, (std::int64_t{32} << 20) / row_bytes);
   block = std::min(block, rows);
   EnsembleBuffer buffer(components, samples, block, 16);
+  for (Component c : components)  // the padding lanes are read (and ignored) by the statistics
+    std::fill_n(buffer.view()[c], std::size_t(samples * buffer.view().ld), 0.0f);
   std::vector<float> rowbuf(static_cast<std::size_t>(block * samples));
   {
     Handle file = h5::checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,

@@ -2,37 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
-#include <unsupported/Eigen/FFT>
 
 #include "gustmc/error.hpp"
 
 namespace gustmc {
 namespace {
 
+// Realizations per group: one batched FFT (WelchPsd::block_records) and, in float, one cache line
+// of every sample row.
+constexpr std::int64_t kGroup = std::int64_t(WelchPsd::block_records);
+
 struct RecordResult {
-  double s1 = 0, s2 = 0, s3 = 0, s4 = 0;
+  double s1 = 0, s2 = 0, s3 = 0, s4 = 0, max = 0, min = 0;
+  std::vector<std::int64_t> up, down;
   std::vector<double> bins, acov;
   std::size_t segments = 0;
 };
-
-// Unbiased autocovariance of one record at lags 0 ... max_lag by zero-padded FFT
-// (Wiener-Khinchin): c_l = (1/(n - l)) sum_k x_k x_{k+l}.
-void autocovariance_fft(const std::vector<double>& x, std::size_t max_lag,
-                        Eigen::FFT<double>& fft, std::vector<double>& out) {
-  const std::size_t n = x.size();
-  std::size_t m = 1;
-  while (m < 2 * n) m <<= 1;
-  std::vector<double> padded(m, 0.0);
-  std::copy(x.begin(), x.end(), padded.begin());
-  std::vector<std::complex<double>> X;
-  fft.fwd(X, padded);
-  for (auto& z : X) z = std::norm(z);
-  std::vector<double> r;
-  fft.inv(r, X);
-  out.resize(max_lag + 1);
-  for (std::size_t l = 0; l <= max_lag && l < n; ++l) out[l] = r[l] / double(n - l);
-}
 
 }  // namespace
 
@@ -59,31 +44,94 @@ void ComponentStatistics::add_block(const float* data, std::int64_t n_samples, s
   const float* base = data + opt_.skip_samples * ld;
   const std::size_t bins = opt_.welch_segment ? opt_.welch_segment / 2 + 1 : 0;
   const bool do_psd = opt_.welch_segment && std::size_t(n) >= opt_.welch_segment;
+  const std::vector<double>& levels = crossings_.levels();
+  const std::size_t L = levels.size();
+  const std::int64_t lags = opt_.max_lag ? std::min<std::int64_t>(std::int64_t(opt_.max_lag), n - 1) + 1 : 0;
+  const std::int64_t first = realizations();
   std::vector<RecordResult> res(static_cast<std::size_t>(count));
-  std::vector<LevelCrossingCounter> cross(static_cast<std::size_t>(count), LevelCrossingCounter(opt_.levels));
+  const std::int64_t groups = (count + kGroup - 1) / kGroup;
+  // Every accumulator is per realization and runs over the samples in order, in loops over the
+  // realizations of a group (contiguous in the SoA layout, so they vectorize): each realization's
+  // numbers are the same whatever group, block or thread it is in. The loops run over whole groups
+  // of kGroup lanes: blocks are padded to 16 realizations (EnsembleBuffer, the generators' lane
+  // multiples), and the lanes past `count` are computed and dropped.
 #pragma omp parallel
   {
-    WelchPsd local(opt_.welch_segment ? opt_.welch_segment : 8, opt_.dx);
-    Eigen::FFT<double> fft;
-    std::vector<double> x(static_cast<std::size_t>(n));
-#pragma omp for schedule(dynamic, 4)
-    for (std::int64_t r = 0; r < count; ++r) {
-      RecordResult& o = res[static_cast<std::size_t>(r)];
+    std::vector<double> acc(static_cast<std::size_t>(lags * kGroup));
+    std::vector<double> bin_buf(bins * std::size_t(kGroup));
+    std::vector<std::int64_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t gi = 0; gi < groups; ++gi) {
+      const std::int64_t r0 = gi * kGroup, m = std::min(kGroup, count - r0);
+      double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
+      float mx[kGroup], mn[kGroup];
+      for (std::int64_t g = 0; g < kGroup; ++g) mx[g] = mn[g] = base[r0 + g];
+      std::fill(up.begin(), up.end(), 0);
+      std::fill(down.begin(), down.end(), 0);
       for (std::int64_t k = 0; k < n; ++k) {
-        const double v = base[k * ld + r];
-        x[static_cast<std::size_t>(k)] = v;
-        const double v2 = v * v;
-        o.s1 += v;
-        o.s2 += v2;
-        o.s3 += v2 * v;
-        o.s4 += v2 * v2;
+        const float* row = base + k * ld + r0;
+        for (std::int64_t g = 0; g < kGroup; ++g) {
+          const double v = row[g], v2 = v * v;
+          s1[g] += v;
+          s2[g] += v2;
+          s3[g] += v2 * v;
+          s4[g] += v2 * v2;
+          mx[g] = std::max(mx[g], row[g]);
+          mn[g] = std::min(mn[g], row[g]);
+        }
+        if (k + 1 == n) break;
+        const float* next = row + ld;
+        // up: x_k < y <= x_{k+1} at +y; down: x_k > -y >= x_{k+1} at -y (LevelCrossingCounter)
+        for (std::size_t i = 0; i < L; ++i) {
+          const double y = levels[i];
+          std::int64_t* u = up.data() + i * kGroup;
+          std::int64_t* d = down.data() + i * kGroup;
+          for (std::int64_t g = 0; g < kGroup; ++g) {
+            const double a = row[g], b = next[g];
+            u[g] += (a < y) & (b >= y);
+            d[g] += (a > -y) & (b <= -y);
+          }
+        }
       }
+      const bool do_acov = lags && (opt_.acov_realizations == 0 ||
+                                    first + r0 < opt_.acov_realizations);
+      if (do_acov) {
+        std::fill(acc.begin(), acc.end(), 0.0);
+        for (std::int64_t k = 0; k < n; ++k) {
+          const float* row = base + k * ld + r0;
+          const std::int64_t lmax = std::min(lags, n - k);
+          for (std::int64_t l = 0; l < lmax; ++l) {
+            const float* other = row + l * ld;
+            double* a = acc.data() + l * kGroup;
+            for (std::int64_t g = 0; g < kGroup; ++g) a[g] += double(row[g]) * double(other[g]);
+          }
+        }
+      }
+      std::size_t segments = 0;
       if (do_psd) {
-        o.bins.assign(bins, 0.0);
-        o.segments = local.record_sums(base + r, std::size_t(n), ld, o.bins.data());
+        std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
+        segments = welch_.block_sums(base + r0, std::size_t(n), ld, std::size_t(m), bin_buf.data());
       }
-      if (opt_.max_lag) autocovariance_fft(x, opt_.max_lag, fft, o.acov);
-      cross[static_cast<std::size_t>(r)].add_record(x.data(), n);
+      for (std::int64_t g = 0; g < m; ++g) {
+        RecordResult& o = res[static_cast<std::size_t>(r0 + g)];
+        o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
+        o.max = mx[g], o.min = mn[g];
+        o.up.resize(L);
+        o.down.resize(L);
+        for (std::size_t i = 0; i < L; ++i) {
+          o.up[i] = up[i * kGroup + std::size_t(g)];
+          o.down[i] = down[i * kGroup + std::size_t(g)];
+        }
+        if (do_psd) {
+          o.segments = segments;
+          o.bins.resize(bins);
+          for (std::size_t b = 0; b < bins; ++b) o.bins[b] = bin_buf[b * std::size_t(m) + std::size_t(g)];
+        }
+        if (do_acov && (opt_.acov_realizations == 0 || first + r0 + g < opt_.acov_realizations)) {
+          o.acov.resize(std::size_t(lags));
+          for (std::int64_t l = 0; l < lags; ++l) o.acov[std::size_t(l)] = acc[std::size_t(l * kGroup + g)] / double(n - l);
+        }
+      }
     }
   }
   for (std::int64_t r = 0; r < count; ++r) {  // fixed order
@@ -94,8 +142,11 @@ void ComponentStatistics::add_block(const float* data, std::int64_t n_samples, s
     s4_ += o.s4;
     sigma_r_.push_back(std::sqrt(o.s2 / double(n)));
     if (do_psd) welch_.add_record_sums(o.bins.data(), o.segments);
-    for (std::size_t l = 0; l < acov_sum_.size(); ++l) acov_sum_[l] += o.acov[l];
-    crossings_.merge(cross[static_cast<std::size_t>(r)]);
+    if (!o.acov.empty()) {
+      for (std::size_t l = 0; l < acov_sum_.size() && l < o.acov.size(); ++l) acov_sum_[l] += o.acov[l];
+      ++acov_records_;
+    }
+    crossings_.add_counts(o.up.data(), o.down.data(), o.max, o.min, n);
   }
 }
 
@@ -113,7 +164,7 @@ double ComponentStatistics::kurtosis() const {
 }
 std::vector<double> ComponentStatistics::autocovariance() const {
   std::vector<double> a(acov_sum_);
-  for (double& v : a) v /= double(realizations());
+  for (double& v : a) v /= double(std::max<std::int64_t>(acov_records_, 1));
   return a;
 }
 

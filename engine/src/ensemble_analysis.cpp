@@ -201,6 +201,7 @@ EnsembleAnalysis::EnsembleAnalysis(const RunConfig& config, const std::vector<Co
     if (o.welch_segment + std::size_t(m.skip_samples) > std::size_t(config.samples)) o.welch_segment = 0;
     for (double h : levels_sigma) o.levels.push_back(h * m.sigma_expected);
     o.skip_samples = m.skip_samples;
+    o.acov_realizations = config.analysis.acov_realizations;
     stats_.emplace_back(m.name, std::move(o));
   }
 }

@@ -41,6 +41,18 @@ void LevelCrossingCounter::add_record(const T* x, std::int64_t n, std::int64_t s
 template void LevelCrossingCounter::add_record<float>(const float*, std::int64_t, std::int64_t);
 template void LevelCrossingCounter::add_record<double>(const double*, std::int64_t, std::int64_t);
 
+void LevelCrossingCounter::add_counts(const std::int64_t* up, const std::int64_t* down, double max,
+                                      double min, std::int64_t n) {
+  for (std::size_t i = 0; i < levels_.size(); ++i) {
+    up_[i] += up[i];
+    down_[i] += down[i];
+  }
+  max_.push_back(max);
+  min_.push_back(min);
+  samples_ += n;
+  intervals_ += std::max<std::int64_t>(n - 1, 0);
+}
+
 void LevelCrossingCounter::merge(const LevelCrossingCounter& o) {
   if (o.levels_ != levels_)
     throw Error(Errc::invalid_input, "analysis.levels", "cannot merge counters over different levels");

@@ -118,6 +118,9 @@ const std::vector<ConfigKey> kKeys = {
     {"analysis.welch_segment", K::integer, "1024",
      "Welch PSD segment [samples], even, 8 ... samples (Hann window, 50 % overlap)"},
     {"analysis.max_lag", K::integer, "256", "autocovariance lags [samples], 0 ... samples - 1"},
+    {"analysis.acov_realizations", K::integer, "16",
+     "autocovariance from the first N realizations (it costs max_lag + 1 multiply-adds per "
+     "sample); 0 = all"},
     {"analysis.flight_length_ft", K::number, "0.0",
      "flight length for P(level exceeded in a flight) [ft]; 0 = the record length"},
 
@@ -637,6 +640,9 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   if (!r.given("analysis.max_lag")) an.max_lag = std::min<std::int64_t>(an.max_lag, c.samples - 1);
   require(an.max_lag >= 0 && an.max_lag < c.samples, "analysis.max_lag",
           static_cast<double>(an.max_lag), "[0, samples - 1]");
+  an.acov_realizations = r.integer("analysis.acov_realizations");
+  require(an.acov_realizations >= 0, "analysis.acov_realizations",
+          static_cast<double>(an.acov_realizations), "[0, inf) (0 = all)");
   an.flight_length_ft = r.number("analysis.flight_length_ft");
   require(std::isfinite(an.flight_length_ft) && an.flight_length_ft >= 0,
           "analysis.flight_length_ft", an.flight_length_ft, "[0, inf) ft");

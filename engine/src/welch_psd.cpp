@@ -1,6 +1,9 @@
 #include "gustmc/welch_psd.hpp"
 
+#include <fftw3.h>
+
 #include <cmath>
+#include <mutex>
 #include <complex>
 #include <numbers>
 #include <unsupported/Eigen/FFT>
@@ -9,7 +12,21 @@
 
 namespace gustmc {
 
+namespace {
+// FFTW's planner is not thread-safe; execution with new arrays is.
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
 struct WelchPsd::Impl {
+  ~Impl() {
+    std::lock_guard lock(fftw_planner_mutex());
+    if (plan) fftwf_destroy_plan(plan);
+  }
+  fftwf_plan plan = nullptr;  // batch of block_records r2c transforms, stride block_records
+  std::vector<float> window_f;
   std::size_t n;
   double dx;
   std::vector<double> window, sum, seg;
@@ -59,6 +76,54 @@ WelchPsd::WelchPsd(std::size_t segment_length, double dx) : impl_(std::make_uniq
     m.window[j] = 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * double(j) / double(m.n)));
     m.window_power += m.window[j] * m.window[j];
   }
+  m.window_f.assign(m.window.begin(), m.window.end());
+  constexpr int G = int(block_records);
+  float* in = fftwf_alloc_real(m.n * G);
+  fftwf_complex* out = fftwf_alloc_complex((m.n / 2 + 1) * G);
+  {
+    std::lock_guard lock(fftw_planner_mutex());
+    const int len = int(m.n);
+    // FFTW_ESTIMATE: the plan is a function of the sizes only, so every run (and `gustmc
+    // analyze` of the stored file) computes the same bits.
+    m.plan = fftwf_plan_many_dft_r2c(1, &len, G, in, nullptr, G, 1, out, nullptr, G, 1,
+                                     FFTW_ESTIMATE);
+  }
+  fftwf_free(in);
+  fftwf_free(out);
+  if (!m.plan) throw Error(Errc::invalid_input, "analysis.welch_segment", "FFTW cannot plan this length");
+}
+
+std::size_t WelchPsd::block_sums(const float* x, std::size_t len, std::ptrdiff_t ld,
+                                 std::size_t count, double* bins) const {
+  const auto& m = *impl_;
+  constexpr std::size_t G = block_records;
+  if (count > G) throw Error(Errc::invalid_input, "analysis", "block_sums takes <= 16 records");
+  if (len < m.n)
+    throw Error(Errc::invalid_input, "analysis.welch_segment",
+                "record of " + std::to_string(len) + " samples is shorter than one segment (" +
+                    std::to_string(m.n) + ")");
+  const std::size_t nb = m.n / 2 + 1;
+  float* in = fftwf_alloc_real(m.n * G);  // fftwf_alloc: the plan's SIMD alignment
+  fftwf_complex* out = fftwf_alloc_complex(nb * G);
+  std::fill(in, in + m.n * G, 0.0f);
+  std::size_t k_here = 0;
+  for (std::size_t start = 0; start + m.n <= len; start += m.n / 2) {
+    for (std::size_t j = 0; j < m.n; ++j) {
+      const float w = m.window_f[j];
+      const float* row = x + static_cast<std::ptrdiff_t>(start + j) * ld;
+      for (std::size_t g = 0; g < count; ++g) in[j * G + g] = w * row[g];
+    }
+    fftwf_execute_dft_r2c(m.plan, in, out);
+    for (std::size_t k = 0; k < nb; ++k)
+      for (std::size_t g = 0; g < count; ++g) {
+        const double re = out[k * G + g][0], im = out[k * G + g][1];
+        bins[k * count + g] += re * re + im * im;
+      }
+    ++k_here;
+  }
+  fftwf_free(in);
+  fftwf_free(out);
+  return k_here;
 }
 
 WelchPsd::~WelchPsd() = default;

@@ -19,6 +19,9 @@ struct StatisticsOptions {
   std::size_t max_lag = 0;           ///< autocovariance lags 0 ... max_lag samples (0: none)
   std::vector<double> levels;        ///< level-crossing levels (>= 0, in the component's unit)
   std::int64_t skip_samples = 0;     ///< leading samples left out (e.g. a response transient)
+  /// Autocovariance from the first N realizations only (0: all): it costs max_lag + 1
+  /// multiply-adds per sample, more than everything else together, and converges long before.
+  std::int64_t acov_realizations = 0;
 };
 
 class ComponentStatistics {
@@ -27,7 +30,8 @@ class ComponentStatistics {
   ComponentStatistics(std::string name, StatisticsOptions options);
   ComponentStatistics(Component c, StatisticsOptions options);
 
-  /// Realizations [0, count) of a block, in the order they follow the previous blocks.
+  /// Realizations [0, count) of a block, in the order they follow the previous blocks. The rows
+  /// must be readable up to count rounded up to 16 (the padding is read and ignored).
   void add_block(const float* data, std::int64_t n_samples, std::int64_t ld, std::int64_t count);
 
   const std::string& name() const noexcept { return name_; }
@@ -41,7 +45,8 @@ class ComponentStatistics {
   double kurtosis() const;
   const std::vector<double>& realization_sigma() const noexcept { return sigma_r_; }
   const WelchPsd& psd() const noexcept { return welch_; }
-  /// Mean over realizations of the unbiased sample autocovariance, lags 0 ... max_lag.
+  /// Mean over realizations (the first acov_realizations) of the unbiased sample autocovariance,
+  /// lags 0 ... max_lag.
   std::vector<double> autocovariance() const;
   const LevelCrossingCounter& crossings() const noexcept { return crossings_; }
 
@@ -53,6 +58,7 @@ class ComponentStatistics {
   std::vector<double> sigma_r_;
   WelchPsd welch_;
   std::vector<double> acov_sum_;
+  std::int64_t acov_records_ = 0;
   LevelCrossingCounter crossings_;
 };
 

@@ -27,6 +27,11 @@ class LevelCrossingCounter {
   std::int64_t samples() const noexcept { return samples_; }  ///< total samples seen
   std::int64_t intervals() const noexcept { return intervals_; }  ///< sum of (n - 1) over records
 
+  /// One record's counts computed elsewhere (per level, as add_record counts them), its maximum,
+  /// minimum and length.
+  void add_counts(const std::int64_t* up, const std::int64_t* down, double max, double min,
+                  std::int64_t n);
+
   /// Adds another counter over the same levels (records appended after this one's).
   void merge(const LevelCrossingCounter& other);
 

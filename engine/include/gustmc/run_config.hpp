@@ -106,6 +106,7 @@ struct AnalysisSettings {
   std::vector<double> levels_sigma{0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
   std::int64_t welch_segment = 1024;  ///< samples per Welch segment (Hann, 50 % overlap)
   std::int64_t max_lag = 256;         ///< autocovariance lags [samples]
+  std::int64_t acov_realizations = 16;  ///< autocovariance from the first N realizations; 0 = all
   double flight_length_ft = 0;        ///< exceedance-within-a-flight length; 0 = the record length
 };
 

@@ -26,6 +26,13 @@ class WelchPsd {
   /// independently and add_record_sums() combine them in a fixed order.
   std::size_t record_sums(const float* x, std::size_t n, std::ptrdiff_t stride, double* bins);
   void add_record_sums(const double* bins, std::size_t segments);
+  /// record_sums() of up to 16 records at once, held in the SoA layout (sample k of record g at
+  /// x[k ld + g]): one batched single-precision FFTW transform per segment, vectorized across the
+  /// records. bins[bin * count + g] are added to; returns the segments per record. Thread-safe;
+  /// each record's sums do not depend on which batch or lane it is in.
+  std::size_t block_sums(const float* x, std::size_t n, std::ptrdiff_t ld, std::size_t count,
+                         double* bins) const;
+  static constexpr std::size_t block_records = 16;
 
   std::size_t segment_length() const noexcept;
   std::size_t segments() const noexcept;
