@@ -1,7 +1,7 @@
 // End-to-end `gustmc run` throughput against its two bounds, measured in the same run: the kernel
 // alone (generate_parallel into a buffer, no I/O) and the raw disk (the same bytes as the
-// datasets, fsync'd, both buffered write() of 8 MiB blocks and O_DIRECT write() of 4 MiB blocks;
-// the faster of the two is the disk bound). The job is the built-in default (von Karman,
+// datasets, fsync'd, both buffered write() of 8 MiB blocks and O_DIRECT pwrite() of 4 MiB blocks
+// from two threads; the faster of the two is the disk bound). The job is the built-in default (von Karman,
 // 5,000 ft, 500 ft/s, moderate, u v w p q r, 25,000 samples of 4 ft, sos-rotation) and the same
 // job with sos-reinsch and with dryden-exact (Dryden model, rates by filter): at full size (1000
 // realizations, 600 MB of samples) and smaller, and with deflate (level 1, with and without
@@ -27,6 +27,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -76,25 +77,36 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-/// write() of `bytes` in 8 MiB blocks through the page cache, or in 4 MiB O_DIRECT blocks
-/// (rounded up to whole blocks), then fsync: the disk's rate for this file size [B/s].
+/// write() of `bytes` in 8 MiB blocks through the page cache, or O_DIRECT pwrite() of 4 MiB
+/// blocks (rounded up to whole blocks) from two threads, as the writer keeps two chunk writes in
+/// flight; then fsync: the disk's rate for this file size [B/s].
 double raw_disk_rate(std::uint64_t bytes, bool direct) {
   const std::string path = bench_dir() + "/gustmc_bench_raw.bin";
   const std::size_t block = direct ? std::size_t{4} << 20 : std::size_t{8} << 20;
+  const std::uint64_t blocks = (bytes + block - 1) / block;
   void* p = std::aligned_alloc(4096, block);
   std::memset(p, 1, block);
   const double t0 = now_s();
   int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY | (direct ? O_DIRECT : 0), 0644);
   if (fd < 0 && direct) fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
-  std::uint64_t done = 0;
-  for (; done < bytes; done += block)
-    if (::write(fd, p, block) < 0) break;
+  if (direct) {
+    auto stream = [&](std::uint64_t first) {
+      for (std::uint64_t i = first; i < blocks; i += 2)
+        if (::pwrite(fd, p, block, static_cast<off_t>(i * block)) < 0) break;
+    };
+    std::thread other(stream, 1);
+    stream(0);
+    other.join();
+  } else {
+    for (std::uint64_t i = 0; i < blocks; ++i)
+      if (::write(fd, p, block) < 0) break;
+  }
   ::fsync(fd);
   ::close(fd);
   const double dt = now_s() - t0;
   ::unlink(path.c_str());
   std::free(p);
-  return static_cast<double>(done) / dt;
+  return static_cast<double>(blocks * block) / dt;
 }
 
 /// Kernel only: the job's generator into one buffer of 128 realizations, all threads.

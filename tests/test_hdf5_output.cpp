@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -308,6 +309,52 @@ TEST(Hdf5Output, DeflateAndShuffleFromPreparedAndUnpreparedBlocks) {
   write_pattern_blocks(w, comps, {64, 50, 36}, {1, 0, 2});
   w.commit();
   expect_pattern(dir / "z.h5", comps);
+}
+
+/// Counts what the extras' sink receives.
+struct CountingSink final : BlockSink {
+  void prepare_rows(std::int64_t, std::int64_t begin, std::int64_t end,
+                    const BatchView<float>&) override {
+    prepared += end - begin;
+  }
+  void write_block(std::int64_t, std::int64_t count, const BatchView<float>&) override {
+    written += count;
+  }
+  std::atomic<std::int64_t> prepared{0};
+  std::int64_t written = 0;
+};
+
+TEST(Hdf5Output, ExtrasKeepTheFirstRowsTeeEveryBlockAndAddGroupsBeforeCommit) {
+  TempDir dir;
+  for (std::int64_t stored : {40, 0}) {
+    const std::string path = dir / (stored ? "kept.h5" : "none.h5");
+    const RunConfig cfg = pattern_config(path, {"run.block_realizations=32"});
+    const PatternEnsemble gen(cfg.components, cfg.samples, cfg.dx_ft);
+    CountingSink also;
+    EnsembleWriteExtras extras;
+    extras.also = &also;
+    extras.stored_realizations = stored;
+    bool ran = false;
+    extras.before_run = [&](std::int64_t id) { ran = H5Iis_valid(static_cast<hid_t>(id)) > 0; };
+    extras.before_commit = [&](std::int64_t id) {
+      H5Gclose(H5Gcreate2(static_cast<hid_t>(id), "analysis", H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT));
+    };
+    write_ensemble_hdf5(cfg, gen, nullptr, {}, extras);
+    EXPECT_TRUE(ran);
+    EXPECT_EQ(also.written, 150);  // the analysis sees every realization
+    EXPECT_EQ(also.prepared.load(), 150);
+    H5File f(path);
+    EXPECT_TRUE(f.has_link("analysis"));
+    EXPECT_EQ(f.attr_int("/", "realizations"), stored);
+    EXPECT_EQ(f.attr_int("/", "run_realizations"), 150);
+    EXPECT_EQ(f.shape("u"), (std::vector<hsize_t>{static_cast<hsize_t>(stored), 125}));
+    EXPECT_NEAR(f.attr_double("u", "sigma_hat"), 1 / std::sqrt(12.0), 0.01);  // over all 150
+    const std::vector<float> v = f.read_floats("q");
+    for (std::int64_t r = 0; r < stored; ++r)
+      for (std::int64_t n = 0; n < 125; ++n)
+        ASSERT_EQ(v[r * 125 + n], pattern_value(11, Component::q, r, n));
+  }
 }
 
 TEST(Hdf5Output, ForeignFilesAreRejectedByTheVersionCheck) {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <mutex>
 #include <system_error>
+#include <thread>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #include <xmmintrin.h>
@@ -154,6 +155,8 @@ void fsync_path(const std::string& path, int flags) {
 /// O_DIRECT needs the buffer, the file offset and the length aligned to the device's logical
 /// block; 4096 covers every current device (and the page size of the buffers).
 constexpr std::size_t kDirectAlign = 4096;
+/// Chunk writes in flight per block.
+constexpr std::size_t kIoStreams = 2;
 
 std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
@@ -248,8 +251,9 @@ struct Hdf5EnsembleWriter::Impl {
                stage_stride +
            static_cast<std::size_t>(abs_row % stage_rows) * static_cast<std::size_t>(options.samples);
   }
-  void write_chunk(std::size_t component_index, Component c, std::int64_t chunk_index,
-                   const float* data, std::int64_t row, std::int64_t count);
+  /// Writes one whole chunk at its address; returns 0 or the errno. Thread-safe.
+  int write_chunk(std::size_t component_index, std::int64_t chunk_index, const float* data);
+  std::atomic<bool> direct_ok{true};  ///< cleared when the file system refuses an O_DIRECT write
 
   ~Impl() {
     if (direct_fd >= 0) ::close(direct_fd);
@@ -301,28 +305,23 @@ void Hdf5EnsembleWriter::Impl::transpose_into(Staging& st, const BatchView<float
   }
 }
 
-void Hdf5EnsembleWriter::Impl::write_chunk(std::size_t component_index, Component c,
-                                           std::int64_t chunk_index, const float* data,
-                                           std::int64_t row, std::int64_t count) {
+int Hdf5EnsembleWriter::Impl::write_chunk(std::size_t component_index, std::int64_t chunk_index,
+                                          const float* data) {
   const std::size_t bytes = chunk[0] * chunk[1] * sizeof(float);
   const std::uint64_t addr = chunk_address[component_index][static_cast<std::size_t>(chunk_index)];
   std::size_t head = 0;
-  int err = 0;
-  if (direct_fd >= 0 && addr % kDirectAlign == 0) {
+  if (direct_fd >= 0 && direct_ok.load(std::memory_order_relaxed) && addr % kDirectAlign == 0) {
     head = bytes / kDirectAlign * kDirectAlign;
-    err = head ? pwrite_all(direct_fd, data, head, addr) : 0;
+    const int err = head ? pwrite_all(direct_fd, data, head, addr) : 0;
     if (err == EINVAL) {
-      // The file system refuses this alignment after all: buffered writes from now on.
-      ::close(direct_fd);
-      direct_fd = -1;
-      head = 0, err = 0;
+      direct_ok = false;  // this file system refuses the alignment after all: buffered from now on
+      head = 0;
+    } else if (err) {
+      return err;
     }
   }
-  if (!err && head < bytes) err = pwrite_all(plain_fd, data + head / sizeof(float), bytes - head, addr + head);
-  if (err)
-    fail("writing realizations [" + std::to_string(row) + ", " + std::to_string(row + count) +
-             ") of '" + std::string(component_name(c)) + "' to '" + temp_path + "' failed",
-         err);
+  return head < bytes ? pwrite_all(plain_fd, data + head / sizeof(float), bytes - head, addr + head)
+                      : 0;
 }
 
 Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
@@ -362,7 +361,8 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
   if (row_bytes <= chunk_target) {
     std::int64_t rows = chunk_target / row_bytes;
     rows = rows >= rm ? rows / rm * rm : rows;
-    m.chunk[0] = static_cast<hsize_t>(std::clamp<std::int64_t>(rows, 1, options.realizations));
+    m.chunk[0] = static_cast<hsize_t>(
+        std::clamp<std::int64_t>(rows, 1, std::max<std::int64_t>(options.realizations, 1)));
     m.chunk[1] = static_cast<hsize_t>(options.samples);
   } else {
     m.chunk[0] = 1;
@@ -371,7 +371,10 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
   const std::size_t chunk_bytes = m.chunk[0] * m.chunk[1] * sizeof(float);
   const std::size_t chunks_across =
       (static_cast<std::size_t>(options.samples) + m.chunk[1] - 1) / m.chunk[1];
-  m.direct_chunks = options.compression == Compression::none &&
+  // No rows at all (only statistics kept): empty contiguous datasets, which still carry the
+  // attributes.
+  const bool empty = options.realizations == 0;
+  m.direct_chunks = !empty && options.compression == Compression::none &&
                     m.chunk[1] == static_cast<hsize_t>(options.samples);
   m.stage_rows = m.chunk[1] == static_cast<hsize_t>(options.samples)
                      ? static_cast<std::int64_t>(m.chunk[0])
@@ -412,7 +415,7 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
     const std::string name(component_name(c));
     m.datasets[static_cast<int>(c)] =
         checked(H5Dcreate2(m.file.get(), name.c_str(), H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
-                           dcpl.get(), dapl.get()),
+                           empty ? H5P_DEFAULT : dcpl.get(), empty ? H5P_DEFAULT : dapl.get()),
                 H5Dclose, "cannot create dataset '" + name + "'");
   }
   if (m.direct_chunks) {
@@ -462,6 +465,9 @@ std::int64_t Hdf5EnsembleWriter::chunk_columns() const noexcept {
   return static_cast<std::int64_t>(impl_->chunk[1]);
 }
 const std::string& Hdf5EnsembleWriter::temporary_path() const noexcept { return impl_->temp_path; }
+std::int64_t Hdf5EnsembleWriter::file_id() const noexcept {
+  return static_cast<std::int64_t>(impl_->file.get());
+}
 
 void Hdf5EnsembleWriter::write_root_attributes(const std::vector<Attribute>& attributes) {
   for (const Attribute& a : attributes) write_attribute(impl_->file.get(), a, false);
@@ -513,6 +519,12 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
 
   const std::int64_t cr = static_cast<std::int64_t>(m.chunk[0]);
   const std::int64_t R = m.options.realizations;
+  struct WholeChunk {
+    std::size_t component_index;
+    std::int64_t chunk_index;
+    const float* data;
+  };
+  std::vector<WholeChunk> whole;
   for (std::size_t ci = 0; ci < m.options.components.size(); ++ci) {
     const Component c = m.options.components[ci];
     const hid_t ds = m.datasets[static_cast<int>(c)].get();
@@ -536,8 +548,8 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
         failed();
     };
     if (m.direct_chunks) {
-      // Whole chunks (the last one of the dataset may stop at R) straight to their addresses;
-      // a chunk the block covers only in part goes through HDF5.
+      // Whole chunks (the last one of the dataset may stop at R) straight to their addresses,
+      // after this loop; a chunk the block covers only in part goes through HDF5 now.
       for (std::int64_t k = row / cr; k * cr < row + count; ++k) {
         const std::int64_t c0 = k * cr, c1 = std::min((k + 1) * cr, R);
         if (c0 >= row && c1 <= row + count) {
@@ -547,7 +559,7 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
           if (c1 - c0 < cr)
             std::memset(data + (c1 - c0) * N, 0,
                         static_cast<std::size_t>((cr - (c1 - c0)) * N) * sizeof(float));
-          m.write_chunk(ci, c, k, data, row, count);
+          whole.push_back({ci, k, data});
         } else {
           hdf5_rows(std::max(c0, row), std::min(c1, row + count));
         }
@@ -572,11 +584,36 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
     // without gaps here).
     if (r < row + count) hdf5_rows(r, row + count);
   }
+  // The whole chunks, kIoStreams writes in flight: one synchronous O_DIRECT stream leaves the
+  // device idle between requests (measured here: ~1.1-1.4 GB/s with one, 1.5-1.8 with two).
+  if (!whole.empty()) {
+    std::atomic<std::size_t> next{0};
+    std::atomic<int> first_error{0};
+    std::atomic<std::size_t> failed_at{0};
+    auto drain = [&] {
+      for (std::size_t i; (i = next++) < whole.size() && !first_error.load();) {
+        const int err = m.write_chunk(whole[i].component_index, whole[i].chunk_index, whole[i].data);
+        int expected = 0;
+        if (err && first_error.compare_exchange_strong(expected, err)) failed_at = i;
+      }
+    };
+    std::vector<std::thread> streams;
+    const std::size_t extra = std::min<std::size_t>(kIoStreams, whole.size()) - 1;
+    for (std::size_t t = 0; t < extra; ++t) streams.emplace_back(drain);
+    drain();
+    for (std::thread& t : streams) t.join();
+    if (const int err = first_error.load())
+      fail("writing realizations [" + std::to_string(row) + ", " + std::to_string(row + count) +
+               ") of '" +
+               std::string(component_name(m.options.components[whole[failed_at].component_index])) +
+               "' to '" + m.temp_path + "' failed",
+           err);
+  }
   // Start the write-back of what went through the page cache without waiting for it (Linux
   // sync_file_range), so that the final fsync finds little left and the disk works while the
   // next blocks are generated, instead of all at the end. Direct chunk writes are on the device
   // already.
-  if (m.options.fsync && (!m.direct_chunks || m.direct_fd < 0)) {
+  if (m.options.fsync && (!m.direct_chunks || m.direct_fd < 0 || !m.direct_ok.load())) {
     void* handle = nullptr;
     if (m.direct_chunks)
       ::sync_file_range(m.plain_fd, 0, 0, SYNC_FILE_RANGE_WRITE);
@@ -645,15 +682,46 @@ std::int64_t check_ensemble_file(const std::string& path) {
 
 namespace gustmc {
 
+namespace {
+
+/// The file's writer and the extras' sink on the same blocks; the file keeps the first `stored`
+/// realizations.
+class TeeSink final : public BlockSink {
+ public:
+  TeeSink(Hdf5EnsembleWriter& file, std::int64_t stored, BlockSink* also)
+      : file_(file), stored_(stored), also_(also) {}
+  void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    const BatchView<float>& block) override {
+    const std::int64_t kept_end = std::min(end, stored_ - row);
+    if (kept_end > begin) file_.prepare_rows(row, begin, kept_end, block);
+    if (also_) also_->prepare_rows(row, begin, end, block);
+  }
+  void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override {
+    if (row < stored_) file_.write_block(row, std::min(count, stored_ - row), block);
+    if (also_) also_->write_block(row, count, block);
+  }
+
+ private:
+  Hdf5EnsembleWriter& file_;
+  std::int64_t stored_;
+  BlockSink* also_;
+};
+
+}  // namespace
+
 EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
                                          const EnsembleGenerator& generator,
                                          const std::atomic<bool>* cancel,
-                                         std::function<void(std::int64_t, std::int64_t)> progress) {
+                                         std::function<void(std::int64_t, std::int64_t)> progress,
+                                         const EnsembleWriteExtras& extras) {
+  const std::int64_t stored =
+      extras.stored_realizations < 0 ? config.realizations
+                                     : std::min(extras.stored_realizations, config.realizations);
   const auto t_setup = std::chrono::steady_clock::now();
   Hdf5WriterOptions wo;
   wo.path = config.output.path;
   wo.components = generator.components();
-  wo.realizations = config.realizations;
+  wo.realizations = stored;
   wo.samples = generator.samples();
   wo.chunk_mib = config.output.chunk_mib;
   wo.compression = config.output.compression;
@@ -675,7 +743,8 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
       {"git_commit", std::string(git_commit)},
       {"components", comps},
       {"samples", generator.samples()},
-      {"realizations", config.realizations},
+      {"realizations", stored},  // rows of the datasets
+      {"run_realizations", config.realizations},  // realizations generated (and analysed)
       {"first_realization", static_cast<std::int64_t>(config.first_realization)},
       {"seed", static_cast<std::int64_t>(config.seed)},
       {"dx_ft", generator.dx_ft()},
@@ -723,8 +792,10 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
     for (Component c : comps) t.push_back(target_sigma(config, c));
     return t;
   });
+  if (extras.before_run) extras.before_run(writer.file_id());
+  TeeSink tee(writer, stored, extras.also);
   try {
-    out.stats = run_ensemble(generator, ro, writer);
+    out.stats = run_ensemble(generator, ro, tee);
   } catch (...) {
     targets.wait();
     throw;
@@ -747,6 +818,7 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config,
                                 {"chunk_columns", writer.chunk_columns()}});
   out.chunk_rows = writer.chunk_rows();
   out.chunk_columns = writer.chunk_columns();
+  if (extras.before_commit) extras.before_commit(writer.file_id());
   writer.commit();
   out.finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_finish).count();
   out.path = config.output.path;

@@ -16,6 +16,7 @@
 // interrupted run leaves nothing under the final name.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,8 @@ class Hdf5EnsembleWriter final : public BlockSink {
   std::int64_t chunk_rows() const noexcept;
   std::int64_t chunk_columns() const noexcept;
   const std::string& temporary_path() const noexcept;
+  /// The open HDF5 file (an hid_t), for drivers that add their own groups before commit().
+  std::int64_t file_id() const noexcept;
 
   /// Root attributes (the run's inputs and provenance) and the generator group.
   void write_root_attributes(const std::vector<Attribute>& attributes);
@@ -98,6 +101,21 @@ struct EnsembleWriteSummary {
   double finish_s = 0;  ///< after the last block: sigma attributes, close, fsync, rename
 };
 
+/// Optional parts of write_ensemble_hdf5 for drivers that add to the run (the in-situ analysis).
+struct EnsembleWriteExtras {
+  /// Receives every block too (prepare_rows on the generating threads, write_block on the writer
+  /// thread after the file's write_block), all realizations of the run.
+  BlockSink* also = nullptr;
+  /// Rows kept in the datasets: the first `stored_realizations` realizations of the run (all when
+  /// negative; 0 leaves empty [0, samples] datasets that still carry the sigma attributes). The
+  /// root attribute `realizations` is the rows kept, `run_realizations` the realizations run.
+  std::int64_t stored_realizations = -1;
+  /// Called with the open file (an hid_t) once the datasets and attributes exist, before the run.
+  std::function<void(std::int64_t file_id)> before_run;
+  /// Called with the open file after the last block and the sigma attributes, before commit().
+  std::function<void(std::int64_t file_id)> before_commit;
+};
+
 /// The whole `gustmc run` job as a library call: builds the writer for `config.output`, records
 /// provenance (gustmc version, git commit, every input, derived sigma and L, the generator's
 /// attributes), runs the ensemble with double buffering and commits the file. `cancel` and
@@ -105,7 +123,8 @@ struct EnsembleWriteSummary {
 EnsembleWriteSummary write_ensemble_hdf5(
     const RunConfig& config, const EnsembleGenerator& generator,
     const std::atomic<bool>* cancel = nullptr,
-    std::function<void(std::int64_t, std::int64_t)> progress = {});
+    std::function<void(std::int64_t, std::int64_t)> progress = {},
+    const EnsembleWriteExtras& extras = {});
 
 /// Reads format and format_version of an existing file; throws Error(hdf5) if it is not a
 /// gustmc-ensemble file of a version this build understands.
