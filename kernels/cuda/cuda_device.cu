@@ -23,3 +23,25 @@ std::string cuda_device_description(int device) {
 }
 
 }  // namespace gustmc::kernels
+
+namespace gustmc::kernels {
+
+int cuda_device_sm_count(int device) noexcept {
+  int v = 0;
+  if (cudaDeviceGetAttribute(&v, cudaDevAttrMultiProcessorCount, device) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return 0;
+  }
+  return v;
+}
+
+int cuda_device_clock_khz(int device) noexcept {
+  int v = 0;
+  if (cudaDeviceGetAttribute(&v, cudaDevAttrClockRate, device) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return 0;
+  }
+  return v;
+}
+
+}  // namespace gustmc::kernels

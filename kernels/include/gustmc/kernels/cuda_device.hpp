@@ -11,3 +11,12 @@ int cuda_device_count() noexcept;
 std::string cuda_device_description(int device);
 
 }  // namespace gustmc::kernels
+
+namespace gustmc::kernels {
+
+/// Streaming multiprocessors and the peak SM clock [kHz] of `device` (0 when unavailable): the
+/// FP32 FMA peak of the benchmarks is 128 lanes x 2 flops x SMs x clock.
+int cuda_device_sm_count(int device) noexcept;
+int cuda_device_clock_khz(int device) noexcept;
+
+}  // namespace gustmc::kernels

@@ -1,0 +1,189 @@
+// CUDA backend benchmarks (built when GUSTMC_CUDA is ON; every item is skipped without a device).
+//   sos/<kernel>/<precision>/cuda/...   items_per_second = term-samples (kernels only: histories stay
+//                                       on the device), frac_fp32_fma_peak = 4 flops per term-sample
+//                                       (2 FMAs) / (2 x 128 FP32 lanes x SMs x clock)
+//   noise/philox_{words,normals}/cuda   items = 32-bit words / fp32 normals into device memory
+//   dryden/<filter>/cuda                items = samples (components x samples x realizations)
+//   e2e/.../cuda_to_host                generate() into a host BatchView (PCIe + staging copy)
+//   stats/.../cuda                      generate_statistics: histories never leave the device
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gustmc/cuda_generator.hpp"
+#include "gustmc/dryden_ensemble.hpp"
+#include "gustmc/kernels/cuda_device.hpp"
+#include "gustmc/kernels/cuda_dryden.hpp"
+#include "gustmc/kernels/cuda_memory.hpp"
+#include "gustmc/kernels/cuda_sos.hpp"
+#include "gustmc/mil_spec.hpp"
+#include "gustmc/sos_ensemble.hpp"
+
+namespace {
+
+using namespace gustmc;
+namespace cu = kernels::cuda;
+
+constexpr std::int64_t realizations = 65536;
+constexpr std::int64_t samples = 4096;
+
+bool skip_without_device(benchmark::State& s) {
+  if (cuda_backend_available()) return false;
+  s.SkipWithError(("no CUDA device: " + cuda_backend_description()).c_str());
+  return true;
+}
+
+double fp32_peak_flops() {
+  return 2.0 * 128 * kernels::cuda_device_sm_count(0) * kernels::cuda_device_clock_khz(0) * 1e3;
+}
+
+TurbulenceParameters turbulence(Model m) {
+  TurbulenceParameters t{};
+  t.model = m;
+  t.spec = SpecForm::mil_f_8785c;
+  t.regime = AltitudeRegime::medium_high;
+  t.altitude_ft = 5000;
+  t.airspeed_fps = 500;
+  t.wingspan_ft = 100;
+  t.sigma_u_fps = t.sigma_v_fps = t.sigma_w_fps = 1.0;
+  t.L_u_ft = t.L_v_ft = t.L_w_ft = m == Model::von_karman ? 2500.0 : 1750.0;
+  t.vk_constant = VonKarmanConstant::exact;
+  return t;
+}
+
+/// The paper's SoS case (von Karman u, L = 2500 ft, f = 0.01: K = 99) as a CUDA generator.
+std::unique_ptr<CudaGenerator> sos_gpu(const std::string& kernel, const std::string& precision,
+                                       std::int64_t n, std::int64_t chunk) {
+  SosEnsembleConfig c;
+  c.turbulence = turbulence(Model::von_karman);
+  c.components = {Component::u};
+  c.n_samples = n;
+  c.kernel = kernel;
+  c.precision = precision;
+  CudaGeneratorOptions o;
+  o.chunk_realizations = chunk;
+  return make_cuda_generator(std::make_shared<SosEnsemble>(c), o);
+}
+
+void sos_kernel(benchmark::State& state, std::string kernel, std::string precision) {
+  if (skip_without_device(state)) return;
+  auto g = sos_gpu(kernel, precision, samples, realizations);
+  const auto* s = dynamic_cast<const SosEnsemble*>(&g->cpu());
+  const int K = s->plans().front().terms();
+  g->generate_device_only(1, 0, realizations);  // warm-up (module load, first-touch)
+  std::uint64_t first = 0;
+  for (auto _ : state) {
+    g->generate_device_only(1, first, realizations);
+    first += realizations;
+  }
+  const double ts = double(state.iterations()) * K * samples * realizations;
+  state.SetItemsProcessed(static_cast<std::int64_t>(ts));
+  state.counters["terms"] = K;
+  state.counters["frac_fp32_fma_peak"] = benchmark::Counter(4.0 * ts / fp32_peak_flops(), benchmark::Counter::kIsRate);
+  for (const Attribute& a : g->attributes())
+    if (a.name == "cuda.sos_threads_per_block" || a.name == "cuda.sos_tile_rows")
+      state.counters[a.name.substr(9)] = static_cast<double>(std::get<std::int64_t>(a.value));
+}
+
+void philox(benchmark::State& state, bool normals) {
+  if (skip_without_device(state)) return;
+  kernels::NoiseFillArgs a;
+  a.seed = 7;
+  a.columns = realizations;
+  a.n = 1024;
+  a.ld = a.columns;
+  const auto n = static_cast<std::size_t>(a.n * a.ld);
+  cu::DeviceArray<float> z(n);
+  cu::DeviceArray<std::uint32_t> w(n);
+  cu::StreamHandle st;
+  for (auto _ : state) {
+    if (normals)
+      cu::normal_fill_enqueue(a, z.get(), st.get());
+    else
+      cu::philox_words_enqueue(a, w.get(), st.get());
+    cu::stream_sync(st.get());
+    a.first_realization += static_cast<std::uint64_t>(a.columns);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+}
+
+std::unique_ptr<CudaGenerator> dryden_gpu(DrydenFilter f, std::int64_t chunk) {
+  DrydenEnsembleConfig c;
+  c.turbulence = turbulence(f == DrydenFilter::vk_rational ? Model::von_karman : Model::dryden);
+  c.components = {Component::u, Component::v, Component::w};
+  c.filter = f;
+  c.dx_ft = 10.0;
+  c.n_samples = samples;
+  CudaGeneratorOptions o;
+  o.chunk_realizations = chunk;
+  return make_cuda_generator(std::make_shared<DrydenEnsemble>(c), o);
+}
+
+void dryden(benchmark::State& state, DrydenFilter f) {
+  if (skip_without_device(state)) return;
+  auto g = dryden_gpu(f, realizations);
+  g->generate_device_only(1, 0, realizations);
+  std::uint64_t first = 0;
+  for (auto _ : state) {
+    g->generate_device_only(1, first, realizations);
+    first += realizations;
+  }
+  state.SetItemsProcessed(state.iterations() * 3 * samples * realizations);
+}
+
+/// generate() into a host buffer: chunks of 8192 realizations overlap kernels with D2H copies.
+void e2e(benchmark::State& state, bool stats) {
+  if (skip_without_device(state)) return;
+  const std::int64_t count = 65536, n = 5001;
+  auto g = sos_gpu("reinsch", "float", n, 8192);
+  std::vector<float> host(static_cast<std::size_t>(stats ? 1 : n * count));
+  std::vector<RecordPartials> partials(static_cast<std::size_t>(count));
+  BatchView<float> v;
+  v.n_samples = n;
+  v.n_realizations = count;
+  v.ld = count;
+  v.component[static_cast<int>(Component::u)] = host.data();
+  const std::vector<double> levels = {0.5, 1.0, 2.0, 3.0};
+  std::uint64_t first = 0;
+  for (auto _ : state) {
+    if (stats)
+      g->generate_statistics(3, first, count, levels, partials.data());
+    else
+      g->generate(3, first, count, v);
+    first += count;
+  }
+  state.SetItemsProcessed(state.iterations() * n * count);
+  if (!stats) state.SetBytesProcessed(state.iterations() * n * count * 4);
+  state.counters["chunk"] = static_cast<double>(g->chunk_realizations());
+}
+
+void register_all() {
+  const std::string shape = "/cuda/R:" + std::to_string(realizations) + "/N:" + std::to_string(samples);
+  for (const char* k : {"rotation", "reinsch", "exact-libm", "exact-simd"})
+    benchmark::RegisterBenchmark(("sos/" + std::string(k) + "/float" + shape).c_str(),
+                                 [k](benchmark::State& s) { sos_kernel(s, k, "float"); })
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (const char* k : {"rotation", "reinsch"})
+    benchmark::RegisterBenchmark(("sos/" + std::string(k) + "/double" + shape).c_str(),
+                                 [k](benchmark::State& s) { sos_kernel(s, k, "double"); })
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("noise/philox_normals/float/cuda", [](benchmark::State& s) { philox(s, true); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("noise/philox_words/cuda", [](benchmark::State& s) { philox(s, false); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (DrydenFilter f : {DrydenFilter::exact, DrydenFilter::beal})
+    benchmark::RegisterBenchmark(("dryden/" + std::string(dryden_filter_name(f)) + "/uvw/cuda").c_str(),
+                                 [f](benchmark::State& s) { dryden(s, f); })
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("e2e/sos-reinsch/float/cuda_to_host/R:65536/N:5001",
+                               [](benchmark::State& s) { e2e(s, false); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("stats/sos-reinsch/float/cuda_in_situ/R:65536/N:5001",
+                               [](benchmark::State& s) { e2e(s, true); })
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+const int registered_ = (register_all(), 0);
+
+}  // namespace
