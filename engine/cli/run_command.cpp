@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "gustmc/analysis_output.hpp"
 #include "gustmc/ensemble.hpp"
 #include "gustmc/ensemble_config.hpp"
 #include "gustmc/error.hpp"
@@ -90,10 +91,10 @@ int run_run(const RunArgs& a) {
                             a.quiet ? ProgressReporter::Mode::quiet
                                     : (isatty(fileno(stderr)) ? ProgressReporter::Mode::bar
                                                               : ProgressReporter::Mode::lines));
-  EnsembleWriteSummary s;
+  RunSummary summary;
   try {
-    s = write_ensemble_hdf5(config, *generator, &g_cancel,
-                            [&](std::int64_t done, std::int64_t) { progress.update(done); });
+    summary = run_with_analysis(config, *generator, &g_cancel,
+                                [&](std::int64_t done, std::int64_t) { progress.update(done); });
   } catch (const Error& e) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -106,6 +107,7 @@ int run_run(const RunArgs& a) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  const EnsembleWriteSummary& s = summary.write;
   progress.finish(s.stats.realizations);
   if (a.quiet) return 0;
 
@@ -134,6 +136,7 @@ int run_run(const RunArgs& a) {
               s.stats.wall_s, s.stats.generate_s, s.stats.write_s,
               static_cast<double>(s.stats.realizations) / s.stats.wall_s,
               static_cast<double>(s.file_bytes) / 1e6 / s.stats.wall_s);
+  if (summary.analysis) std::fputs(format_analysis_table(*summary.analysis).c_str(), stdout);
   return 0;
 }
 

@@ -71,6 +71,8 @@ void write_channel(hid_t group, const ChannelResult& c) {
   vec("rate_down_per_ft", c.rate_down_per_ft);
   vec("rate_ci_lo_per_ft", c.rate_ci_lo_per_ft);
   vec("rate_ci_hi_per_ft", c.rate_ci_hi_per_ft);
+  vec("up_count_se", c.up_count_se);
+  vec("down_count_se", c.down_count_se);
   vec("rate_rice_per_ft", c.rate_rice_per_ft);
   vec("rate_discrete_per_ft", c.rate_discrete_per_ft);
   vec("p_exceed_hat", c.p_exceed_hat);
@@ -132,6 +134,98 @@ void write_analysis_group(std::int64_t file_id, const AnalysisResults& r, const 
     for (const LoadComparison& l : r.loads)
       if (c.model.is_load && l.output == c.model.name) write_load_comparison(g.get(), l);
   }
+}
+
+namespace {
+
+/// /loads/<output> datasets, [realization][sample] float32, chunked along realizations; written
+/// block by block on the writer thread (after the gust histories of the same block).
+class LoadsHistoryWriter {
+ public:
+  LoadsHistoryWriter(hid_t file, const LoadsModel& m, std::int64_t rows, std::int64_t samples,
+                     std::int64_t chunk_rows)
+      : samples_(samples), rows_(rows) {
+    Handle g = h5::create_group(file, "loads", "output.path");
+    for (const Attribute& a : m.attributes()) h5::write_attribute(g.get(), a, false, 0, "output.path");
+    const hsize_t dims[2] = {hsize_t(rows), hsize_t(samples)};
+    const hsize_t chunk[2] = {hsize_t(std::clamp<std::int64_t>(chunk_rows, 1, rows)), hsize_t(samples)};
+    Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_chunk(dcpl.get(), 2, chunk);
+    for (int i = 0; i < m.system.n_outputs; ++i) {
+      const std::string& name = m.system.output_names[std::size_t(i)];
+      sets_.push_back(h5::checked(H5Dcreate2(g.get(), name.c_str(), H5T_IEEE_F32LE, space.get(),
+                                             H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                                  H5Dclose, "output.path", "cannot create /loads/" + name));
+      h5::write_attribute(sets_.back().get(), {"units", m.system.output_units[std::size_t(i)]},
+                          false, 0, "output.path");
+      h5::write_attribute(sets_.back().get(), {"skip_samples", m.skip_samples}, false, 0,
+                          "output.path");
+    }
+  }
+  void write(std::int64_t row, std::int64_t count, const std::vector<float*>& outs, std::int64_t ld) {
+    count = std::min(count, rows_ - row);
+    if (count <= 0) return;
+    rowbuf_.resize(std::size_t(count * samples_));
+    for (std::size_t i = 0; i < sets_.size(); ++i) {
+      const float* src = outs[i];
+      for (std::int64_t n0 = 0; n0 < samples_; n0 += 16)  // [sample][ld] -> [realization][sample]
+        for (std::int64_t q = 0; q < count; ++q)
+          for (std::int64_t n = n0; n < std::min(samples_, n0 + 16); ++n)
+            rowbuf_[std::size_t(q * samples_ + n)] = src[n * ld + q];
+      Handle fs(H5Dget_space(sets_[i].get()), H5Sclose);
+      const hsize_t start[2] = {hsize_t(row), 0}, cnt[2] = {hsize_t(count), hsize_t(samples_)};
+      H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr);
+      Handle ms(H5Screate_simple(2, cnt, nullptr), H5Sclose);
+      h5::check(H5Dwrite(sets_[i].get(), H5T_NATIVE_FLOAT, ms.get(), fs.get(), H5P_DEFAULT,
+                         rowbuf_.data()),
+                "output.path", "cannot write the loads histories");
+    }
+  }
+
+ private:
+  std::int64_t samples_, rows_;
+  std::vector<Handle> sets_;
+  std::vector<float> rowbuf_;
+};
+
+}  // namespace
+
+RunSummary run_with_analysis(const RunConfig& config, const EnsembleGenerator& generator,
+                             const std::atomic<bool>* cancel,
+                             std::function<void(std::int64_t, std::int64_t)> progress) {
+  h5::quiet();
+  RunSummary out;
+  const bool statistics_only = config.output.store == OutputSettings::Store::statistics;
+  if (!config.analysis.enabled) {
+    out.write = write_ensemble_hdf5(config, generator, cancel, std::move(progress));
+    return out;
+  }
+  std::optional<LoadsModel> loads = make_loads_model(config);
+  EnsembleAnalysis analysis(config, generator.components(), generator.attributes(), loads);
+  const std::int64_t stored = statistics_only ? config.output.keep_histories : config.realizations;
+  std::unique_ptr<LoadsHistoryWriter> loads_writer;
+  EnsembleWriteExtras extras;
+  extras.also = &analysis;
+  extras.stored_realizations = stored;
+  extras.before_run = [&](std::int64_t file_id) {
+    if (loads && loads->store_histories && stored > 0) {
+      loads_writer = std::make_unique<LoadsHistoryWriter>(
+          static_cast<hid_t>(file_id), *loads, stored, generator.samples(),
+          std::max<std::int64_t>(1, (std::int64_t{4} << 20) / (4 * generator.samples())));
+      analysis.set_loads_history_sink(
+          [&](std::int64_t row, std::int64_t count, const std::vector<float*>& o, std::int64_t ld) {
+            loads_writer->write(row, count, o, ld);
+          });
+    }
+  };
+  extras.before_commit = [&](std::int64_t file_id) {
+    loads_writer.reset();
+    out.analysis = analysis.results();
+    write_analysis_group(file_id, *out.analysis, "in-situ (gustmc run)");
+  };
+  out.write = write_ensemble_hdf5(config, generator, cancel, std::move(progress), extras);
+  return out;
 }
 
 FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<std::string>& overrides,

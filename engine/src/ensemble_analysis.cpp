@@ -299,9 +299,18 @@ AnalysisResults EnsembleAnalysis::results() const {
       const double y = r.levels[k];
       r.rate_up_per_ft.push_back(double(r.up[k]) / X);
       r.rate_down_per_ft.push_back(double(r.down[k]) / X);
-      const auto [lo, hi] = poisson_ci(r.up[k]);
-      r.rate_ci_lo_per_ft.push_back(lo / X);
-      r.rate_ci_hi_per_ft.push_back(hi / X);
+      // Counts of independent records: the total's variance is R times the between-record
+      // variance (with Garwood's Poisson interval as the floor for rare crossings, where a few
+      // records hold all of them).
+      const double c = double(r.up[k]), c2 = cr.up_squares()[k];
+      const double se = n_rec > 1 ? std::sqrt(std::max(0.0, n_rec / (n_rec - 1) * (c2 - c * c / n_rec))) : NAN;
+      r.up_count_se.push_back(se);
+      const double cd = double(r.down[k]), cd2 = cr.down_squares()[k];
+      r.down_count_se.push_back(
+          n_rec > 1 ? std::sqrt(std::max(0.0, n_rec / (n_rec - 1) * (cd2 - cd * cd / n_rec))) : NAN);
+      const auto [plo, phi] = poisson_ci(r.up[k]);
+      r.rate_ci_lo_per_ft.push_back(std::max(0.0, std::min(plo, c - kZ95 * se)) / X);
+      r.rate_ci_hi_per_ft.push_back(std::max(phi, c + kZ95 * se) / X);
       r.rate_rice_per_ft.push_back(n0_rice * std::exp(-0.5 * y * y / (sig * sig)));
       const double p_int = sampled_upcrossing_probability(y, sig, m.rho1);
       r.rate_discrete_per_ft.push_back(p_int / dx);

@@ -9,7 +9,11 @@
 namespace gustmc {
 
 LevelCrossingCounter::LevelCrossingCounter(std::vector<double> levels)
-    : levels_(std::move(levels)), up_(levels_.size(), 0), down_(levels_.size(), 0) {
+    : levels_(std::move(levels)),
+      up_(levels_.size(), 0),
+      down_(levels_.size(), 0),
+      up_sq_(levels_.size(), 0.0),
+      down_sq_(levels_.size(), 0.0) {
   for (double y : levels_) require(std::isfinite(y) && y >= 0, "analysis.levels", y, "[0, inf)");
 }
 
@@ -31,6 +35,8 @@ void LevelCrossingCounter::add_record(const T* x, std::int64_t n, std::int64_t s
     }
     up_[i] += u;
     down_[i] += d;
+    up_sq_[i] += double(u) * double(u);
+    down_sq_[i] += double(d) * double(d);
   }
   max_.push_back(hi);
   min_.push_back(lo);
@@ -46,6 +52,8 @@ void LevelCrossingCounter::add_counts(const std::int64_t* up, const std::int64_t
   for (std::size_t i = 0; i < levels_.size(); ++i) {
     up_[i] += up[i];
     down_[i] += down[i];
+    up_sq_[i] += double(up[i]) * double(up[i]);
+    down_sq_[i] += double(down[i]) * double(down[i]);
   }
   max_.push_back(max);
   min_.push_back(min);
@@ -59,6 +67,8 @@ void LevelCrossingCounter::merge(const LevelCrossingCounter& o) {
   for (std::size_t i = 0; i < levels_.size(); ++i) {
     up_[i] += o.up_[i];
     down_[i] += o.down_[i];
+    up_sq_[i] += o.up_sq_[i];
+    down_sq_[i] += o.down_sq_[i];
   }
   max_.insert(max_.end(), o.max_.begin(), o.max_.end());
   min_.insert(min_.end(), o.min_.begin(), o.min_.end());

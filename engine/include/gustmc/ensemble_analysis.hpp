@@ -61,7 +61,9 @@ struct ChannelResult {
   std::vector<double> levels;     ///< y [unit]
   std::vector<std::int64_t> up, down;
   std::int64_t intervals = 0;     ///< sum over records of (samples - 1)
+  /// Rates and their 95 % interval from the between-record variance of the counts.
   std::vector<double> rate_up_per_ft, rate_down_per_ft, rate_ci_lo_per_ft, rate_ci_hi_per_ft;
+  std::vector<double> up_count_se, down_count_se;  ///< standard errors of the total counts
   std::vector<double> rate_rice_per_ft, rate_discrete_per_ft;
   std::vector<double> sos_rate_error;  ///< Edgeworth relative error of Gaussian rates for a K-term SoS
   std::vector<double> record_max, record_min;

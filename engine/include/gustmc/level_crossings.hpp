@@ -21,6 +21,12 @@ class LevelCrossingCounter {
   const std::vector<std::int64_t>& up() const noexcept { return up_; }
   /// Down-crossings of -levels()[i] (x_k > -y >= x_{k+1}).
   const std::vector<std::int64_t>& down() const noexcept { return down_; }
+  /// Sums over records of the squared per-record counts: with up()/down() they give the
+  /// between-record variance of the counts, which sets their confidence interval (crossings of a
+  /// record are not Poisson: a record's low-frequency content raises or lowers all of them).
+  const std::vector<double>& up_squares() const noexcept { return up_sq_; }
+  const std::vector<double>& down_squares() const noexcept { return down_sq_; }
+  std::int64_t records() const noexcept { return static_cast<std::int64_t>(max_.size()); }
   /// Maximum and minimum of each record, in the order added.
   const std::vector<double>& record_max() const noexcept { return max_; }
   const std::vector<double>& record_min() const noexcept { return min_; }
@@ -38,6 +44,7 @@ class LevelCrossingCounter {
  private:
   std::vector<double> levels_;
   std::vector<std::int64_t> up_, down_;
+  std::vector<double> up_sq_, down_sq_;
   std::vector<double> max_, min_;
   std::int64_t samples_ = 0, intervals_ = 0;
 };

@@ -1,0 +1,175 @@
+// The analysis inside `gustmc run` (in-situ) and `gustmc analyze` (from the stored file): the same
+// numbers bit for bit whatever the block sizes, output.store = statistics keeps only the first rows
+// but gives the same analysis, the loads histories are the response of the stored gusts, and every
+// bad input gets one clear message.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "ensemble_h5.hpp"
+#include "gustmc/analysis_output.hpp"
+#include "gustmc/ensemble.hpp"
+#include "gustmc/ensemble_config.hpp"
+#include "gustmc/error.hpp"
+#include "gustmc/loads_model.hpp"
+#include "gustmc/run_config.hpp"
+
+using namespace gustmc;
+using test::H5File;
+using test::TempDir;
+
+namespace {
+
+RunConfig small(const std::string& path, std::vector<std::string> extra = {}) {
+  RunSettings s;
+  s.set("run.components", std::vector<std::string>{"u", "w"});
+  s.set("run.realizations", std::int64_t{40});
+  s.set("run.length_ft", 8000.0);  // 2000 samples at Dx = 4 ft
+  s.set("run.block_realizations", std::int64_t{16});
+  s.set("analysis.welch_segment", std::int64_t{256});
+  s.set("analysis.max_lag", std::int64_t{64});
+  s.set("loads.skip_s", 2.0);
+  s.set("output.path", path);
+  s.set("output.fsync", false);
+  for (const std::string& e : extra) s.set_assignment(e);
+  return resolve_run_config(s);
+}
+
+RunSummary run(const RunConfig& c) {
+  const auto gen = make_generator(c);
+  return run_with_analysis(c, *gen);
+}
+
+void expect_same(const AnalysisResults& a, const AnalysisResults& b) {
+  ASSERT_EQ(a.channels.size(), b.channels.size());
+  EXPECT_EQ(a.realizations, b.realizations);
+  for (std::size_t i = 0; i < a.channels.size(); ++i) {
+    const ChannelResult &x = a.channels[i], &y = b.channels[i];
+    SCOPED_TRACE(x.model.name);
+    EXPECT_EQ(x.model.name, y.model.name);
+    EXPECT_EQ(x.sigma_hat, y.sigma_hat);
+    EXPECT_EQ(x.kurtosis, y.kurtosis);
+    EXPECT_EQ(x.realization_sigma, y.realization_sigma);
+    EXPECT_EQ(x.psd_hat, y.psd_hat);
+    EXPECT_EQ(x.acov_hat, y.acov_hat);
+    EXPECT_EQ(x.up, y.up);
+    EXPECT_EQ(x.down, y.down);
+    EXPECT_EQ(x.up_count_se, y.up_count_se);
+    EXPECT_EQ(x.record_max, y.record_max);
+  }
+  ASSERT_EQ(a.loads.size(), b.loads.size());
+  for (std::size_t i = 0; i < a.loads.size(); ++i) {
+    EXPECT_EQ(a.loads[i].mc_sigma, b.loads[i].mc_sigma);
+    EXPECT_EQ(a.loads[i].mc_n0_per_s, b.loads[i].mc_n0_per_s);
+    EXPECT_EQ(a.loads[i].mc_design_level, b.loads[i].mc_design_level);
+    EXPECT_EQ(a.loads[i].psd_sigma, b.loads[i].psd_sigma);
+  }
+}
+
+}  // namespace
+
+TEST(AnalysisRun, InSituEqualsAnalyzeOfTheStoredFile) {
+  TempDir dir;
+  const RunConfig c = small(dir / "a.h5");
+  const RunSummary r = run(c);
+  ASSERT_TRUE(r.analysis);
+  ASSERT_EQ(r.analysis->channels.size(), 4u);  // u, w, delta_nz, q
+  EXPECT_EQ(r.analysis->channels[2].model.name, "delta_nz");
+  {
+    H5File f(dir / "a.h5");
+    EXPECT_EQ(f.attr_string("/analysis", "format"), "gustmc-analysis");
+    EXPECT_EQ(f.attr_int("/analysis", "format_version"), 1);
+    EXPECT_EQ(f.attr_string("/analysis", "source"), "in-situ (gustmc run)");
+    EXPECT_EQ(f.attr_double("/analysis/w", "sigma_hat"), r.analysis->channels[1].sigma_hat);
+    EXPECT_EQ(f.read_doubles("/analysis/loads/delta_nz/psd_hat"), r.analysis->channels[2].psd_hat);
+    EXPECT_TRUE(f.has_attribute("/analysis/loads/delta_nz", "psd_a_bar"));
+  }
+  // Analysed again from the file, read in blocks of 24 (the run made blocks of 16).
+  const FileAnalysis fa = analyze_ensemble_file(dir / "a.h5", {}, 24);
+  expect_same(*r.analysis, fa.results);
+  H5File g(dir / "a.h5");
+  EXPECT_EQ(g.attr_string("/analysis", "source"), "gustmc analyze");
+}
+
+TEST(AnalysisRun, LoadsHistoriesAreTheResponseOfTheStoredGusts) {
+  TempDir dir;
+  const RunConfig c = small(dir / "a.h5");
+  run(c);
+  H5File f(dir / "a.h5");
+  const std::vector<float> nz = f.read_floats("/loads/delta_nz");
+  ASSERT_EQ(nz.size(), std::size_t(c.realizations * c.samples));
+  const auto gen = make_generator(c);
+  EnsembleBuffer block(*gen, c.realizations);
+  generate_parallel(*gen, c.seed, 0, c.realizations, block.view());
+  const LoadsModel m = *make_loads_model(c);
+  std::vector<float> out(std::size_t(2 * block.view().ld * c.samples));
+  float* outs[] = {out.data(), out.data() + block.view().ld * c.samples};
+  run_loads_response(m, block.view(), c.realizations, outs);
+  for (std::int64_t r : {0, 17, 39})
+    for (std::int64_t n : {0, 1, 999, 1999})
+      EXPECT_EQ(nz[std::size_t(r * c.samples + n)], outs[0][n * block.view().ld + r]) << r << " " << n;
+}
+
+TEST(AnalysisRun, StatisticsStoreKeepsTheFirstRowsAndTheSameAnalysis) {
+  TempDir dir;
+  const RunSummary full = run(small(dir / "full.h5"));
+  const RunSummary stats = run(small(dir / "stats.h5", {"output.store=statistics",
+                                                        "output.keep_histories=4"}));
+  expect_same(*full.analysis, *stats.analysis);
+  H5File f(dir / "stats.h5"), g(dir / "full.h5");
+  EXPECT_EQ(f.shape("/w"), (std::vector<hsize_t>{4, 2000}));
+  EXPECT_EQ(f.shape("/loads/delta_nz"), (std::vector<hsize_t>{4, 2000}));
+  const auto a = f.read_floats("/w"), b = g.read_floats("/w");
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(float)));
+  EXPECT_EQ(f.attr_double("/analysis/w", "sigma_hat"), g.attr_double("/analysis/w", "sigma_hat"));
+  try {
+    analyze_ensemble_file(dir / "stats.h5", {});
+    ADD_FAILURE() << "analyze of a statistics-only file must fail";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("statistics only"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AnalysisRun, BadInputsNameTheirKey) {
+  auto message = [](std::vector<std::string> sets) -> std::string {
+    try {
+      const RunConfig c = small("unused.h5", std::move(sets));
+      (void)make_loads_model(c);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message({"loads.inputs=[\"v\"]"}).find("loads.inputs"), std::string::npos);
+  EXPECT_NE(message({"analysis.levels_sigma=[1, -2]"}).find("analysis.levels_sigma"), std::string::npos);
+  EXPECT_NE(message({"analysis.welch_segment=255"}).find("analysis.welch_segment"), std::string::npos);
+  EXPECT_NE(message({"output.store=everything"}).find("output.store"), std::string::npos);
+  EXPECT_NE(message({"output.keep_histories=41"}).find("output.keep_histories"), std::string::npos);
+  EXPECT_NE(message({"loads.model=state-space", "loads.states=2", "loads.A=[1, 2, 3]",
+                     "loads.B=[1, 1]", "loads.C=[1, 0]", "loads.outputs=[\"y\"]"})
+                .find("loads.A"),
+            std::string::npos);
+  // An unstable mode has no stationary response.
+  EXPECT_NE(message({"loads.model=transfer-function", "loads.numerator=[1]",
+                     "loads.denominator=[1, -0.5]", "loads.outputs=[\"y\"]"})
+                .find("stable"),
+            std::string::npos);
+}
+
+TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
+  TempDir dir;
+  run(small(dir / "a.h5"));
+  const std::string bin = test::gustmc_binary();
+  auto r = test::run_command(bin + " analyze " + dir / "a.h5", dir / "out.txt");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("PSD method (CS-25.341(b)) vs Monte Carlo"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("delta_nz"), std::string::npos);
+  r = test::run_command(bin + " analyze " + dir / "missing.h5", dir / "out.txt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("missing.h5"), std::string::npos) << r.output;
+  r = test::run_command(bin + " analyze " + dir / "a.h5" + " --set run.seed=3", dir / "out.txt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("analysis.* and loads.* keys only"), std::string::npos) << r.output;
+}
