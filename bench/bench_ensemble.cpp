@@ -115,6 +115,7 @@ void BM_KernelOnly(benchmark::State& state) {
   const RunConfig c = job(R, static_cast<int>(state.range(0)));
   const auto gen = make_generator(c);
   EnsembleBuffer buf(*gen, R);
+  generate_parallel(*gen, c.seed, 0, R, buf.view());  // first touch of its pages: not timed
   std::uint64_t first = 0;
   for (auto _ : state) {
     generate_parallel(*gen, c.seed, first, R, buf.view());
@@ -142,6 +143,7 @@ void BM_EndToEnd(benchmark::State& state) {
   std::uint64_t file_bytes = 0;
   int disk_samples = 0;
   EnsembleBuffer kbuf(*gen, 128);
+  generate_parallel(*gen, c.seed, 0, 128, kbuf.view());  // first touch of its pages: not timed
   for (auto _ : state) {
     if (!compression) {
       state.PauseTiming();

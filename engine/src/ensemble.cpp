@@ -13,6 +13,9 @@
 #include <numeric>
 #include <thread>
 #include <time.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "gustmc/error.hpp"
 
@@ -36,10 +39,58 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GUSTMC_MOMENTS_AVX512 1
+/// 16 realizations per zmm pair, sums in registers. Adds and multiplies stay separate (no FMA),
+/// so the bits equal those of the portable loop below: only the speed depends on the CPU.
+/// (A per-arch function in an engine TU by target attribute, because this hot loop runs on the
+/// engine's threads between kernel calls.)
+__attribute__((target("avx512f"))) void moments_avx512(const float* x, std::int64_t ld,
+                                                         std::int64_t n_samples, std::int64_t r0,
+                                                         std::int64_t groups, double* sum1,
+                                                         double* sum2) {
+  for (std::int64_t gi = 0; gi < groups; ++gi) {
+    const float* p = x + r0 + 16 * gi;
+    __m512d a0 = _mm512_setzero_pd(), a1 = _mm512_setzero_pd();
+    __m512d b0 = _mm512_setzero_pd(), b1 = _mm512_setzero_pd();
+    for (std::int64_t n = 0; n < n_samples; ++n) {
+      // Two 8-float loads and maskz conversions: the plain forms and the 512 -> 256 extraction
+      // pass an undefined vector that GCC 12 warns about.
+      const __m512d lo = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p + n * ld));
+      const __m512d hi = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p + n * ld + 8));
+      a0 = _mm512_add_pd(a0, lo);
+      a1 = _mm512_add_pd(a1, hi);
+      b0 = _mm512_add_pd(b0, _mm512_mul_pd(lo, lo));
+      b1 = _mm512_add_pd(b1, _mm512_mul_pd(hi, hi));
+    }
+    double* s1 = sum1 + r0 + 16 * gi;
+    double* s2 = sum2 + r0 + 16 * gi;
+    _mm512_storeu_pd(s1, a0);
+    _mm512_storeu_pd(s1 + 8, a1);
+    _mm512_storeu_pd(s2, b0);
+    _mm512_storeu_pd(s2 + 8, b1);
+  }
+}
+
+bool have_avx512f() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
+#endif
+
 /// sum1[r] = sum over n of x[n][r], sum2[r] = sum of x^2 (float64, in sample order) for
-/// r in [r0, r1) (a granule, just generated): the sums stay in L1 and the loop over r vectorizes.
+/// r in [r0, r1) (a granule, just generated).
 void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples, std::int64_t r0,
                          std::int64_t r1, double* sum1, double* sum2) {
+#ifdef GUSTMC_MOMENTS_AVX512
+  if (have_avx512f()) {
+    const std::int64_t groups = (r1 - r0) / 16;
+    moments_avx512(x, ld, n_samples, r0, groups, sum1, sum2);
+    r0 += 16 * groups;
+  }
+#endif
+  if (r0 >= r1) return;
+  // Portable: the sums of the granule stay in L1 and the loop over r vectorizes.
   std::fill(sum1 + r0, sum1 + r1, 0.0);
   std::fill(sum2 + r0, sum2 + r1, 0.0);
   for (std::int64_t n = 0; n < n_samples; ++n) {

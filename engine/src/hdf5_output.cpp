@@ -15,7 +15,9 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #include <xmmintrin.h>
 #endif
@@ -175,11 +177,61 @@ int pwrite_all(int fd, const void* data, std::size_t bytes, std::uint64_t offset
   return 0;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GUSTMC_TRANSPOSE_AVX512 1
+/// 16 realizations x 16 samples in registers: samples [n, n + 16) of realizations r0 .. r0 + 15
+/// to dst[j] + n. (A per-arch function in an engine TU by target attribute: it runs on the
+/// engine's threads inside prepare_rows.) maskz forms: the plain ones pass an undefined vector
+/// that GCC 12 warns about.
+__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
+                                                             std::int64_t N, float* const* dst) {
+  const __mmask16 all = 0xFFFF;
+  std::int64_t n = 0;
+  for (; n + 16 <= N; n += 16) {
+    __m512 t[16], u[16];
+    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
+    for (int i = 0; i < 8; ++i) {
+      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
+      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+    }
+    for (int i = 0; i < 4; ++i) {
+      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
+      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
+      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
+      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
+      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
+      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
+      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
+    }
+    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
+  }
+  for (; n < N; ++n)
+    for (int j = 0; j < 16; ++j) dst[j][n] = src[n * ld + j];
+}
+
+bool have_avx512f() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
+#endif
+
 /// [sample][ld] -> [realization][sample] for realizations [r0, r0 + rows) of `src` (rows <= 16),
 /// row i going to dst[i][0 .. N). 4 x 4 SSE2 transposes: each source line (16 realizations, one
 /// cache line) is read once and every destination row is written sequentially.
 void transpose_rows(const float* src, std::int64_t ld, std::int64_t N, std::int64_t r0,
                     std::int64_t rows, float* const* dst) {
+#ifdef GUSTMC_TRANSPOSE_AVX512
+  if (rows == 16 && have_avx512f()) return transpose16_avx512(src + r0, ld, N, dst);
+#endif
   std::int64_t n = 0;
 #if defined(__SSE2__)
   const std::int64_t quads = rows / 4 * 4;
