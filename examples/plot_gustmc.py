@@ -1,0 +1,794 @@
+#!/usr/bin/env python3
+"""Figures of a gustmc study, drawn from the /analysis group of gustmc-ensemble HDF5 files.
+
+    plot_gustmc.py FILE [FILE2 ...] --out DIR [--beal-csv OUTPUT_OF_beal_tradeoff]
+
+Each FILE is written by `gustmc run` and analysed by `gustmc analyze FILE` (or by `gustmc run`
+in-situ); the layout read here is documented at the top of engine/include/gustmc/analysis_output.hpp
+and engine/include/gustmc/hdf5_output.hpp. One PNG per figure goes into DIR:
+
+  fig1_6_spectra.png        von Karman (Beal Fig. 1) and Dryden (Fig. 6) Phi_u, Phi_w: psd_target
+                            of a von Karman file and of a Dryden file
+  fig5_histories.png        the first realization's u and w against x [ft] (Fig. 5)
+  fig7_sample_hold.png      spectrum of sample-and-hold white noise, Beal Eqs. 25-26 (Fig. 7):
+                            analytic (no file stores the noise), beside a Dryden file's Phi
+  fig2_4_beal_tradeoff.png  CPU time ratio and mean |error| / sigma against the tolerance delta
+                            (Figs. 2-4), parsed from the output of bench/beal_tradeoff
+  psd_<file>.png            Welch PSD estimate vs the analytic Phi with the 99 % chi-square band
+  exceedance.png            up-crossing rates N(y), Monte Carlo (95 % Poisson CI) vs Rice and the
+                            sampled-Gaussian rate; SoS files show their tail bound A K
+  loads_exceedance.png      /analysis/loads/<output> crossings vs Rice with the PSD-method sigma and
+                            N0 (CS-25.341(b)), the design level and the limit load
+
+A figure whose data are not in the given files is skipped with a note on stdout. Exit status: 0 on
+success, 2 for a bad argument or a file that is not an analysed gustmc file.
+
+Needs python3, numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib,
+installed by .ci/setup.sh). Draws with the Agg backend (no display).
+"""
+import argparse
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import h5py  # noqa: E402
+
+GUST_COMPONENTS = ("u", "v", "w", "p", "q", "r")
+DPI = 100
+
+
+class UsageError(Exception):
+    pass
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading
+
+
+def _text(v):
+    if isinstance(v, bytes):
+        return v.decode("utf-8", "replace")
+    if isinstance(v, np.ndarray) and v.shape == () and v.dtype.kind in "SO":
+        return _text(v[()])
+    return v
+
+
+def attr(obj, name, default=None):
+    if name not in obj.attrs:
+        return default
+    v = _text(obj.attrs[name])
+    if isinstance(v, np.ndarray) and v.size == 1:
+        v = v.reshape(-1)[0]
+    if isinstance(v, np.generic):
+        v = v.item()
+    return v
+
+
+class Channel:
+    """One /analysis/<component> or /analysis/loads/<output> group, read into memory (small)."""
+
+    def __init__(self, name, group):
+        self.name = name
+        self.attrs = {k: attr(group, k) for k in group.attrs}
+        self.data = {k: np.asarray(group[k][()]) for k in group if isinstance(group[k], h5py.Dataset)}
+
+    def a(self, name, default=float("nan")):
+        v = self.attrs.get(name, default)
+        return default if v is None else v
+
+    def d(self, name):
+        return self.data.get(name)
+
+    @property
+    def unit(self):
+        return self.attrs.get("unit", "") or ""
+
+    @property
+    def sigma(self):
+        """What the levels are scaled by: the generator's sigma (SoS: the retained power)."""
+        s = self.a("sigma_generated")
+        return s if s and np.isfinite(s) and s > 0 else self.a("sigma_hat")
+
+
+class GustFile:
+    def __init__(self, path):
+        self.path = path
+        self.stem = os.path.splitext(os.path.basename(path))[0]
+        try:
+            f = h5py.File(path, "r")
+        except OSError as e:
+            raise UsageError(f"{path}: cannot be opened as an HDF5 file ({e})")
+        with f:
+            fmt = attr(f, "format")
+            if fmt != "gustmc-ensemble":
+                raise UsageError(
+                    f"{path}: not a gustmc file (root attribute format = {fmt!r}, expected "
+                    f"'gustmc-ensemble')")
+            if "analysis" not in f or attr(f["analysis"], "format") != "gustmc-analysis":
+                raise UsageError(
+                    f"{path}: has no /analysis group; run `gustmc analyze {path}` first")
+            an = f["analysis"]
+            if attr(an, "format_version") != 1:
+                raise UsageError(f"{path}: /analysis format_version {attr(an, 'format_version')} "
+                                 f"is not 1, which this script reads")
+            self.root = {k: attr(f, k) for k in f.attrs}
+            self.analysis = {k: attr(an, k) for k in an.attrs}
+            self.generator = {k: attr(f["generator"], k) for k in f["generator"].attrs} \
+                if "generator" in f else {}
+            self.channels = {}
+            for c in GUST_COMPONENTS:
+                if c in an and isinstance(an[c], h5py.Group):
+                    self.channels[c] = Channel(c, an[c])
+            self.loads = {}
+            self.loads_attrs = {}
+            if "loads" in an:
+                g = an["loads"]
+                self.loads_attrs = {k: attr(g, k) for k in g.attrs}
+                for k in g:
+                    if isinstance(g[k], h5py.Group):
+                        self.loads[k] = Channel(k, g[k])
+            # The first realization of each stored history, one row only (the datasets are
+            # chunked along realizations; output.store = statistics may keep none).
+            self.history_rows, self.history_units = {}, {}
+            for c in GUST_COMPONENTS:
+                ds = f.get(c)
+                if isinstance(ds, h5py.Dataset) and ds.ndim == 2 and ds.shape[0] > 0:
+                    self.history_rows[c] = np.asarray(ds[0, :], dtype=np.float64)
+                    self.history_units[c] = attr(ds, "units", "ft/s")
+
+    # Run description ------------------------------------------------------------------------
+    @property
+    def model(self):
+        return str(self.root.get("turbulence.model", "?"))
+
+    @property
+    def is_dryden(self):
+        return self.model.startswith("dryden")
+
+    @property
+    def method(self):
+        return str(self.analysis.get("method") or self.root.get("generator.method", "?"))
+
+    @property
+    def is_sos(self):
+        return any(ch.attrs.get("sos_terms") for ch in self.channels.values())
+
+    @property
+    def dx_ft(self):
+        return float(self.analysis.get("dx_ft") or self.root.get("dx_ft"))
+
+    @property
+    def airspeed_fps(self):
+        return float(self.analysis.get("airspeed_fps") or self.root.get("turbulence.airspeed_fps"))
+
+    @property
+    def label(self):
+        name = "Dryden" if self.is_dryden else "von Kármán"
+        terms = {ch.attrs.get("sos_terms") for ch in self.channels.values()} - {None}
+        k = f" K = {terms.pop()}" if len(terms) == 1 else ""
+        return f"{name}, {self.method}{k}"
+
+    def describe(self):
+        r = self.analysis
+        return (f"{self.label}: {r.get('realizations')} realizations × {r.get('samples')} samples, "
+                f"Dx = {self.dx_ft:g} ft, V = {self.airspeed_fps:g} ft/s")
+
+
+# ----------------------------------------------------------------------------------------------
+# Small statistics without scipy
+
+
+def normal_quantile(p):
+    """Acklam's rational approximation refined by one Newton step (|error| < 1e-12)."""
+    a = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+         1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00]
+    b = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+         6.680131188771972e+01, -1.328068155288572e+01]
+    c = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+         -2.549671348874240e+00, 4.374664141464968e+00, 2.938163982698783e+00]
+    d = [7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+         3.754408661907416e+00]
+    lo = 0.02425
+    if p < lo:
+        q = math.sqrt(-2 * math.log(p))
+        x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / \
+            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1)
+    elif p > 1 - lo:
+        q = math.sqrt(-2 * math.log(1 - p))
+        x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) / \
+            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1)
+    else:
+        q = p - 0.5
+        r = q * q
+        x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q / \
+            (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1)
+    e = 0.5 * math.erfc(-x / math.sqrt(2)) - p
+    return x - e * math.sqrt(2 * math.pi) * math.exp(x * x / 2)
+
+
+def chi2_ratio_band(dof, level=0.99):
+    """[lo, hi] of chi2_dof / dof at `level` by Wilson-Hilferty: chi2_p(k) ~ k (1 - 2/(9k) +
+    z_p sqrt(2/(9k)))^3, within 0.5 % of the exact quantile for k >= 10 (the Welch dof here are
+    2 x segments x realizations, hundreds and more)."""
+    dof = np.asarray(dof, dtype=np.float64)
+    z = normal_quantile(0.5 + level / 2)
+    h = 2.0 / (9.0 * dof)
+    lo = (1 - h - z * np.sqrt(h)) ** 3
+    hi = (1 - h + z * np.sqrt(h)) ** 3
+    return np.maximum(lo, 0.0), hi
+
+
+# ----------------------------------------------------------------------------------------------
+# Figures
+
+
+def _save(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=DPI, facecolor="white")
+    plt.close(fig)
+    try:  # a 256-colour palette keeps the PNGs small enough to commit (~3x smaller, same look)
+        from PIL import Image
+        with Image.open(path) as im:
+            q = im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+        q.save(path, optimize=True)
+    except (ImportError, AttributeError):
+        pass  # Pillow missing or too old: keep matplotlib's RGBA PNG
+    print(f"wrote {path}")
+    return path
+
+
+def _skip(name, why):
+    print(f"skipped {name}: {why}")
+
+
+def _positive(x, y):
+    x = np.asarray(x, dtype=np.float64)
+    y = np.asarray(y, dtype=np.float64)
+    k = (x > 0) & np.isfinite(y) & (y > 0)
+    return x[k], y[k]
+
+
+def fig_spectra(files, out_dir):
+    name = "fig1_6_spectra.png"
+    vk = next((f for f in files if not f.is_dryden and ("u" in f.channels or "w" in f.channels)), None)
+    dr = next((f for f in files if f.is_dryden and ("u" in f.channels or "w" in f.channels)), None)
+    panels = [(f, t) for f, t in ((vk, "Beal Fig. 1: von Kármán spectra"),
+                                  (dr, "Beal Fig. 6: Dryden spectra")) if f is not None]
+    if not panels:
+        return _skip(name, "no file with /analysis/u or /analysis/w")
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.6), squeeze=False)
+    for ax, (f, title) in zip(axes[0], panels):
+        for c, style in (("u", "-"), ("w", "--")):
+            ch = f.channels.get(c)
+            if ch is None or ch.d("psd_target") is None:
+                continue
+            s2 = ch.a("sigma_spec") ** 2
+            om, ph = _positive(ch.d("omega_rad_per_ft"), ch.d("psd_target") / s2)
+            L = f.root.get(f"L_{c}_ft")
+            hi = om >= 0.1 * om.max()  # the last decade: the inertial-range slope
+            slope = np.polyfit(np.log(om[hi]), np.log(ph[hi]), 1)[0] if hi.sum() > 2 else float("nan")
+            ax.loglog(om, ph, style, lw=1.8,
+                      label=f"Φ_{c}/σ_{c}²  (σ_{c} = {ch.a('sigma_spec'):.3g} ft/s"
+                            + (f", L_{c} = {L:g} ft" if L else "") + f"; slope {slope:.2f})")
+        h = f.root.get("turbulence.altitude_ft")
+        ax.set_title(f"{title}\n{f.root.get('turbulence.spec', '')}, h = {h:g} ft "
+                     f"(from {os.path.basename(f.path)})", fontsize=9.5)
+        ax.set_xlabel("Ω [rad/ft]")
+        ax.set_ylabel("Φ(Ω) / σ²  [ft/rad]  (one-sided, ∫Φ dΩ = σ²)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8.5)
+    if len(panels) == 1:
+        missing = "Dryden (Fig. 6)" if dr is None else "von Kármán (Fig. 1)"
+        print(f"note {name}: no {missing} file given: drew one panel")
+    fig.suptitle("Spectra of the turbulence model: psd_target of /analysis normalised to unit σ as "
+                 "in the paper (Ω from 2π/(analysis.welch_segment Dx) to π/Dx)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, out_dir, name)
+
+
+def fig_histories(files, out_dir, length_ft):
+    name = "fig5_histories.png"
+    have = [f for f in files if any(c in f.history_rows for c in ("u", "w"))]
+    if not have:
+        return _skip(name, "no file stores /u or /w histories (output.store = statistics with "
+                           "output.keep_histories = 0?)")
+    comps = [c for c in ("u", "w") if any(c in f.history_rows for f in have)]
+    fig, axes = plt.subplots(len(comps), len(have), figsize=(6.4 * len(have), 2.5 * len(comps) + 0.8),
+                             squeeze=False, sharex="col")
+    for j, f in enumerate(have):
+        for i, c in enumerate(comps):
+            ax = axes[i][j]
+            y = f.history_rows.get(c)
+            if y is None:
+                ax.set_axis_off()
+                continue
+            n = min(len(y), int(length_ft / f.dx_ft) + 1) if length_ft > 0 else len(y)
+            x = np.arange(n) * f.dx_ft
+            ax.plot(x, y[:n], lw=0.7)
+            sig = f.channels[c].a("sigma_spec") if c in f.channels else float("nan")
+            if np.isfinite(sig):
+                for s in (sig, -sig):
+                    ax.axhline(s, color="k", lw=0.6, ls=":")
+            ax.set_ylabel(f"{c}_g [{f.history_units.get(c, 'ft/s')}]")
+            ax.grid(True, alpha=0.3)
+            if i == 0:
+                ax.set_title(f"{f.label}\nrealization {f.root.get('first_realization', 0)}, seed "
+                             f"{f.root.get('seed')}; dotted: ±σ (spec)", fontsize=9.5)
+        axes[-1][j].set_xlabel("x [ft]")
+    fig.suptitle("Beal Fig. 5: sample u_g and w_g histories", fontsize=10.5)
+    fig.tight_layout()
+    return _save(fig, out_dir, name)
+
+
+def fig_sample_hold(files, out_dir):
+    """Beal Eq. 25: a Gaussian sequence held constant over each Dx has R(xi) = s^2 (1 - xi/Dx)
+    for xi < Dx (Eqs. 22-23), hence Phi(Omega) = (2 s^2 / (pi Omega^2 Dx)) (1 - cos(Omega Dx));
+    Eq. 26 is its small-angle value s^2 Dx / pi. No gustmc generator stores its noise sequence, so
+    the curve is analytic; the right panel sets it beside a Dryden file's Phi to show why Eq. 26 is
+    enough where the turbulence has its power."""
+    name = "fig7_sample_hold.png"
+
+    def phi(om, dx):
+        a = np.asarray(om, dtype=np.float64) * dx
+        small = a < 1e-4
+        safe = np.where(small, 1.0, a)
+        return dx / math.pi * np.where(small, 1.0 - a * a / 12, 2 * (1 - np.cos(safe)) / (safe * safe))
+
+    dr = next((f for f in files if f.is_dryden and ("u" in f.channels or "w" in f.channels)), None)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12.4, 4.6))
+    om = np.linspace(0.0, 2.5, 1001)
+    dxs = [10.0] + sorted({f.dx_ft for f in files} - {10.0})
+    for dx in dxs:
+        lab = f"Eq. 25, Dx = {dx:g} ft" + (" (paper)" if dx == 10.0 else " (these files)")
+        a1.plot(om, phi(om, dx), lw=1.8 if dx == 10 else 1.2, ls="-" if dx == 10 else "--", label=lab)
+    a1.axhline(10.0 / math.pi, color="k", lw=0.8, ls=":", label="Eq. 26: σ_wn² Dx/π (Dx = 10 ft)")
+    a1.set_xlim(0, 2.5)
+    a1.set_ylim(bottom=0)
+    a1.set_xlabel("Ω [rad/ft]")
+    a1.set_ylabel("Φ(Ω)  [(unit)² per rad/ft],  σ_wn = 1")
+    a1.set_title("Beal Fig. 7: spectral density of the sample-hold random input\n"
+                 "analytic (Eq. 25): no gustmc file stores a noise sequence", fontsize=9.5)
+    a1.grid(True, alpha=0.3)
+    a1.legend(fontsize=8.5)
+
+    oml = np.logspace(-5, math.log10(2.5), 800)
+    ratio = phi(oml, 10.0) / (10.0 / math.pi)
+    a2.loglog(oml, np.where(ratio > 1e-7, ratio, np.nan), lw=1.8, label="Eq. 25 / Eq. 26, Dx = 10 ft")
+    r05 = float(phi(np.array([0.05]), 10.0)[0] / (10.0 / math.pi))
+    a2.plot([0.05], [r05], "o", color="C0")
+    a2.annotate(f"Ω = 0.05 rad/ft: Eq. 25 is {100 * (1 - r05):.1f} % below Eq. 26 (paper: about 2 %)",
+                (0.05, r05), (1.2e-5, 0.03), fontsize=8, arrowprops=dict(arrowstyle="->", lw=0.6))
+    if dr is not None:
+        paper = {"u": 1.3e-4, "w": 3.9e-4}  # Beal p. 135, L = 1750 ft
+        for c, ls, col in (("u", "--", "C1"), ("w", "-.", "C2")):
+            ch = dr.channels.get(c)
+            if ch is None:
+                continue
+            o_all, p_all = ch.d("omega_rad_per_ft"), ch.d("psd_target")
+            o, p = _positive(o_all, p_all)
+            p0 = p_all[0] if o_all[0] == 0 and np.isfinite(p_all[0]) else p[0]
+            L = dr.root.get(f"L_{c}_ft")
+            a2.loglog(o, p / p0, ls, color=col, lw=1.2,
+                      label=f"Dryden Φ_{c}(Ω)/Φ_{c}(0), L_{c} = {L:g} ft ({os.path.basename(dr.path)})")
+            r = float(np.interp(0.05, o, p)) / p0
+            a2.plot([0.05], [r], "s", color=col, ms=5,
+                    label=f"Φ_{c}(0.05)/Φ_{c}(0) = {r:.2g} (paper, L = 1750 ft: {paper[c]:.2g})")
+        a2.set_title("Eq. 26 holds where the turbulence has its power\n"
+                     "(Dryden curves: psd_target of the file)", fontsize=9.5)
+    else:
+        print(f"note {name}: no Dryden file given: right panel shows the noise spectrum only")
+        a2.set_title("ratio of Eq. 25 to its small-angle form Eq. 26", fontsize=9.5)
+    a2.set_xlabel("Ω [rad/ft]")
+    a2.set_ylabel("relative spectral density")
+    a2.set_ylim(1e-7, 3)
+    a2.grid(True, which="both", alpha=0.3)
+    a2.legend(fontsize=7.5, loc="lower left")
+    fig.tight_layout()
+    return _save(fig, out_dir, name)
+
+
+def parse_beal(path):
+    """Rows of the output of bench/beal_tradeoff (Markdown tables after '## component u|w: ...'),
+    or of a CSV with columns component,method,delta,time_ratio,err_mean,err_min,err_max (errors in
+    percent). Returns {component: [dict(method, delta, time, err, err_min, err_max)]}."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+    except OSError as e:
+        raise UsageError(f"--beal-csv {path}: {e}")
+    rows = {}
+    comp = None
+
+    def num(s):
+        s = s.strip().rstrip("%").strip()
+        return float("nan") if s in ("-", "") else float(s)
+
+    markdown = any(l.lstrip().startswith("|") for l in lines)
+    for line in lines:
+        if markdown:
+            m = re.match(r"##\s*component\s+(\w+)", line)
+            if m:
+                comp = m.group(1)
+                continue
+            if not line.startswith("|") or comp is None or "---" in line or "method" in line:
+                continue
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) < 6:
+                continue
+            mm = re.match(r"\[\s*([^,]+),\s*([^\]]+)\]", cells[5])
+            lo, hi = (num(mm.group(1)), num(mm.group(2))) if mm else (float("nan"),) * 2
+            rows.setdefault(comp, []).append(dict(method=cells[0], delta=num(cells[1]),
+                                                  time=num(cells[2]), err=num(cells[4]),
+                                                  err_min=lo, err_max=hi))
+        else:
+            if not line.strip() or line.startswith("#") or line.lower().startswith("component"):
+                continue
+            cells = [c.strip() for c in line.split(",")]
+            if len(cells) < 7:
+                continue
+            rows.setdefault(cells[0], []).append(dict(
+                method=cells[1], delta=num(cells[2]), time=num(cells[3]), err=num(cells[4]),
+                err_min=num(cells[5]), err_max=num(cells[6])))
+    if not rows:
+        raise UsageError(f"--beal-csv {path}: no table rows found (expected the output of "
+                         f"bench/beal_tradeoff)")
+    return rows
+
+
+def fig_beal(beal_path, out_dir):
+    name = "fig2_4_beal_tradeoff.png"
+    if not beal_path:
+        return _skip(name, "no --beal-csv given (save the output of "
+                           "`taskset -c 0 build/<dir>/bench/beal_tradeoff 15 5` and pass it)")
+    rows = parse_beal(beal_path)
+    fig, axes = plt.subplots(1, 3, figsize=(15.5, 4.6))
+    # The values Beal states in his text (p. 134): break-even at 0.03 rad, savings 39 % at 0.1,
+    # 50 % at 0.2, 57 % beyond 0.3 rad; errors 0.032 % at 0.1 and 0.266 % at 0.2 rad.
+    paper_t = ([0.03, 0.1, 0.2, 0.3], [1.0, 0.61, 0.50, 0.43])
+    paper_e = ([0.1, 0.2], [0.032, 0.266])
+    ax = axes[0]
+    for k, (c, rs) in enumerate(sorted(rows.items())):
+        b = [r for r in rs if r["method"].startswith("beal-small-angle") and "scalar" in r["method"]]
+        if b:
+            ax.plot([r["delta"] for r in b], [r["time"] for r in b], "o-", color=f"C{k}",
+                    label=f"{c}: beal-small-angle, scalar fp64 (gustmc)")
+        if k == 0:  # gustmc's other kernels, same normalisation (w's rows are within a few %)
+            for r in rs:
+                if r["method"].split()[0] in ("rotation", "reinsch", "exact-simd"):
+                    ax.axhline(r["time"], color="0.45", lw=0.7, ls="--")
+                    ax.text(0.99, r["time"], f"{c}: {r['method']}: {r['time']:.3g}", fontsize=6.5,
+                            va="bottom", ha="right", color="0.3", transform=ax.get_yaxis_transform())
+    ax.plot(*paper_t, "ks", mfc="none", ms=7, label="Beal 1993, values stated in the text")
+    ax.axhline(1.0, color="k", lw=0.6)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("allowable deviation before update δ [rad]")
+    ax.set_ylabel("CPU time / exact (scalar, std::sin per term)")
+    ax.set_title("Beal Fig. 2: CPU time comparison", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7.5, loc="lower left")
+    for ax, c, fig_no in ((axes[1], "u", 3), (axes[2], "w", 4)):
+        rs = rows.get(c, [])
+        b = [r for r in rs if r["method"].startswith("beal-small-angle") and "scalar" in r["method"]]
+        if not b:
+            ax.text(0.5, 0.5, f"no rows for {c}", ha="center", transform=ax.transAxes)
+            continue
+        d = np.array([r["delta"] for r in b])
+        e = np.array([r["err"] for r in b])
+        lo = np.array([r["err_min"] for r in b])
+        hi = np.array([r["err_max"] for r in b])
+        ax.fill_between(d, lo, hi, alpha=0.25, label="min … max over seeds")
+        ax.plot(d, e, "o-", label=f"{c}: mean over seeds (gustmc)")
+        ax.plot(*paper_e, "ks", mfc="none", ms=7, label="Beal 1993, text (u and w)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("allowable deviation before update δ [rad]")
+        ax.set_ylabel("mean |y − y_exact| / σ  [%]")
+        ax.set_title(f"Beal Fig. {fig_no}: errors in {c} using the approximate method", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+    fig.suptitle(f"Beal trade-off (K = 99, Dx = 10 ft, 5001 samples), from {os.path.basename(beal_path)}",
+                 fontsize=10)
+    fig.tight_layout()
+    return _save(fig, out_dir, name)
+
+
+def fig_psd(f, out_dir):
+    """Welch estimate against the analytic Phi, spectrum above and ratio below (where the 99 %
+    chi-square band of the ratio, from psd_dof, is visible)."""
+    name = f"psd_{f.stem}.png"
+    chans = [(c, f.channels[c]) for c in GUST_COMPONENTS
+             if c in f.channels and f.channels[c].d("psd_hat") is not None]
+    chans += [(f"{k} (load)", ch) for k, ch in f.loads.items() if ch.d("psd_hat") is not None]
+    if not chans:
+        return _skip(name, f"{f.path} has no psd_hat")
+    ncol = min(4, len(chans))
+    nrow = (len(chans) + ncol - 1) // ncol
+    fig = plt.figure(figsize=(4.4 * ncol, 4.3 * nrow + 0.6))
+    outer = fig.add_gridspec(nrow, ncol, hspace=0.42, wspace=0.34)
+    for i, (label, ch) in enumerate(chans):
+        inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[2.2, 1], hspace=0.05)
+        ax = fig.add_subplot(inner[0])
+        axr = fig.add_subplot(inner[1], sharex=ax)
+        om = ch.d("omega_rad_per_ft")
+        k = om > 0
+        om, hat, tgt, dof = om[k], ch.d("psd_hat")[k], ch.d("psd_target")[k], ch.d("psd_dof")[k]
+        lo, hi = chi2_ratio_band(dof, 0.99)
+        ok = np.isfinite(tgt) & (tgt > 0)
+        ax.fill_between(om[ok], (tgt * lo)[ok], (tgt * hi)[ok], color="C1", alpha=0.35, lw=0)
+        ax.loglog(om[ok], tgt[ok], color="C1", lw=1.1, label="analytic Φ (psd_target)")
+        ax.loglog(om, np.where(hat > 0, hat, np.nan), ".", ms=2, color="C0", label="Welch estimate")
+        if np.any(ok):  # a line spectrum's empty bins would stretch the axis over 20 decades
+            ax.set_ylim(bottom=max(np.nanmin(np.where(hat > 0, hat, np.nan)), 1e-3 * tgt[ok].min()))
+        unit = ch.unit or "unit"
+        ax.set_ylabel(f"Φ [({unit})²/(rad/ft)]", fontsize=8.5)
+        inside = ch.a("psd_bins_inside_99")
+        ax.set_title(f"{label}: {100 * inside:.1f} % of bins in the 99 % band", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelbottom=False, labelsize=8)
+        if i == 0:
+            ax.legend(fontsize=7, loc="lower left")
+        ratio = np.where(ok, hat / np.where(ok, tgt, 1.0), np.nan)
+        axr.fill_between(om[ok], lo[ok], hi[ok], color="C1", alpha=0.35, lw=0,
+                         label="99 % χ² band (psd_dof)")
+        axr.axhline(1.0, color="C1", lw=0.8)
+        axr.semilogx(om, ratio, ".", ms=2, color="C0")
+        axr.set_ylim(0.5, 1.5)
+        band = ch.a("band_rad_per_ft")
+        if np.isfinite(band) and band < 0.98 * om.max():  # an SoS band edge below Nyquist
+            for a_ in (ax, axr):
+                a_.axvline(band, color="k", lw=0.7, ls=":")
+            ax.text(band, 0.97, " SoS band edge", transform=ax.get_xaxis_transform(), fontsize=7,
+                    va="top")
+        axr.set_xlabel("Ω [rad/ft]", fontsize=8.5)
+        axr.set_ylabel("estimate / Φ", fontsize=8.5)
+        axr.tick_params(labelsize=8)
+        axr.grid(True, alpha=0.3)
+        if i == 0:
+            axr.legend(fontsize=7, loc="lower left")
+    note = ""
+    if f.is_sos and str(f.root.get("generator.frequency_mode", "fixed")) == "fixed":
+        K = next(int(ch.a("sos_terms")) for ch in f.channels.values() if ch.attrs.get("sos_terms"))
+        note = (f"\nSoS with K = {K} fixed frequencies is a line spectrum: the estimate follows Φ only "
+                f"where several lines share a bin (generator.frequency_mode = randomized spreads them)")
+    fig.suptitle(f"Ensemble-averaged Welch PSD vs analytic Φ ({f.root.get('turbulence.spec', '')}), "
+                 f"{f.describe()}{note}", fontsize=9.5)
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.07, top=0.88 if note else 0.91)
+    return _save(fig, out_dir, name)
+
+
+def _rate_points(ax, ch, color, per, x_scale):
+    """Monte-Carlo up-crossing rates of `ch` against level/x_scale with 95 % Poisson CI; levels
+    without a crossing show their upper bound only."""
+    lev = ch.d("level")
+    x = lev / x_scale
+    up = ch.d("rate_up_per_ft") * per
+    lo = ch.d("rate_ci_lo_per_ft") * per
+    hi = ch.d("rate_ci_hi_per_ft") * per
+    pos = up > 0
+    ax.errorbar(x[pos], up[pos], yerr=[up[pos] - lo[pos], hi[pos] - up[pos]], fmt="o", ms=4,
+                color=color, capsize=2, lw=0.9)
+    if np.any(~pos):
+        ax.plot(x[~pos], hi[~pos], "v", color=color, ms=5, mfc="none")
+    if ch.d("rate_down_per_ft") is not None:
+        dn = ch.d("rate_down_per_ft") * per
+        ax.plot(x[dn > 0], dn[dn > 0], "x", ms=4, color=color, alpha=0.55)
+    return x
+
+
+def _style_legend(ax, entries, loc, title=None):
+    from matplotlib.lines import Line2D
+    handles = [Line2D([], [], color="0.3", **kw) for _, kw in entries]
+    leg = ax.legend(handles, [t for t, _ in entries], fontsize=7, loc=loc, title=title,
+                    title_fontsize=7.5)
+    ax.add_artist(leg)
+
+
+def fig_exceedance(files, out_dir, components):
+    name = "exceedance.png"
+    comps = [c for c in components if any(c in f.channels and f.channels[c].d("level") is not None
+                                           for f in files)]
+    if not comps:
+        return _skip(name, f"no level-crossing data (level, rate_up_per_ft) for {','.join(components)}")
+    ncol = min(2, len(comps))
+    nrow = (len(comps) + ncol - 1) // ncol
+    fig = plt.figure(figsize=(7.6 * ncol, 7.4 * nrow))
+    outer = fig.add_gridspec(nrow, ncol, hspace=0.25, wspace=0.18)
+    any_sos = False
+    for i, c in enumerate(comps):
+        inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[3, 1.25], hspace=0.06)
+        ax = fig.add_subplot(inner[0])
+        axr = fig.add_subplot(inner[1], sharex=ax)
+        ymin, file_entries, xmax = [], [], 0.0
+        for k, f in enumerate(files):
+            ch = f.channels.get(c)
+            if ch is None or ch.d("level") is None:
+                continue
+            color = f"C{k}"
+            s = ch.sigma
+            x = _rate_points(ax, ch, color, 1.0, s)
+            xs = np.linspace(0, x.max(), 200)
+            ax.plot(xs, ch.a("n0_rice_per_ft") * np.exp(-0.5 * xs ** 2), "-", color=color, lw=1.1)
+            if ch.d("rate_discrete_per_ft") is not None:
+                ax.plot(x, ch.d("rate_discrete_per_ft"), "--", color=color, lw=0.9)
+            hi = ch.d("rate_ci_hi_per_ft")
+            ymin.append(np.nanmin(np.where(hi > 0, hi, np.nan)))
+            xmax = max(xmax, x.max())
+            # Monte Carlo / the sampled-Gaussian rate: 1 for a Gaussian process, at every level
+            disc = ch.d("rate_discrete_per_ft")
+            if disc is not None:
+                up, lo = ch.d("rate_up_per_ft"), ch.d("rate_ci_lo_per_ft")
+                ok = (disc > 0) & (up > 0)
+                r = up[ok] / disc[ok]
+                axr.errorbar(x[ok] + 0.04 * (k - 1), r, yerr=[r - lo[ok] / disc[ok], hi[ok] / disc[ok] - r],
+                             fmt="o", ms=3.5, color=color, capsize=2, lw=0.9)
+                if ch.d("sos_rate_error") is not None:
+                    axr.plot(x, 1 + ch.d("sos_rate_error"), ":", color=color, lw=1.6)
+            text = (f"{f.label}: N0 = {ch.a('n0_rice_per_ft'):.3g}/ft over Ω ≤ "
+                    f"{ch.a('band_rad_per_ft'):.3g} rad/ft, ρ1 = {ch.a('rho1'):.5f}")
+            if ch.attrs.get("sos_terms"):
+                any_sos = True
+                K = int(ch.a("sos_terms"))
+                bound = ch.a("sos_tail_bound") / s
+                text += f"; K = {K}, kurtosis {ch.a('sos_kurtosis'):.4f}, A K = {bound:.2f} σ"
+                if ch.d("sos_rate_error") is not None:
+                    corr = ch.d("rate_discrete_per_ft") * (1 + ch.d("sos_rate_error"))
+                    ax.plot(x, np.where(corr > 0, corr, np.nan), ":", color=color, lw=1.6)
+                if bound <= 1.25 * x.max():
+                    xmax = max(xmax, 1.03 * bound)
+                    for a_ in (ax, axr):
+                        a_.axvline(bound, color=color, lw=1.0, ls="-.")
+                    ax.annotate(f"A K = σ√(2K)\n= {bound:.2f} σ", (bound, 0.5), xycoords=("data", "axes fraction"),
+                                xytext=(-4, 0), textcoords="offset points", ha="right", fontsize=7.5, color=color)
+            file_entries.append((text, dict(color=color, marker="o", ls="-", ms=4)))
+            for w in str(ch.attrs.get("warnings") or "").splitlines():
+                print(f"note exceedance ({os.path.basename(f.path)}): {w}")
+        ax.set_yscale("log")
+        if ymin:
+            ax.set_ylim(bottom=0.3 * min(ymin))
+        ax.set_xlim(-0.15, xmax + 0.15)
+        ax.tick_params(labelbottom=False)
+        axr.axhline(1.0, color="k", lw=0.7)
+        axr.set_ylim(0, 2)
+        axr.grid(True, alpha=0.3)
+        axr.set_ylabel("MC / sampled Gaussian", fontsize=8.5)
+        axr.set_xlabel(f"level y / σ_{c}  (σ: the generator's own σ, sigma_generated)")
+        ax.set_ylabel("up-crossings of +y per ft of path [1/ft]")
+        ax.set_title(f"{c}: exceedance N(y), Monte Carlo vs Rice N0 exp(−y²/2σ²)", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        from matplotlib.lines import Line2D
+        ax.legend([Line2D([], [], **kw) for _, kw in file_entries], [t for t, _ in file_entries],
+                  fontsize=6.8, loc="upper right")
+        ax.add_artist(ax.get_legend())
+        styles = [("Monte Carlo up-crossings of +y (95 % Poisson CI)", dict(marker="o", ls="none", ms=4)),
+                  ("down-crossings of −y", dict(marker="x", ls="none", ms=4)),
+                  ("no crossing: 95 % upper bound", dict(marker="v", ls="none", mfc="none", ms=5)),
+                  ("Rice, N0 from the band-limited Φ", dict(ls="-")),
+                  ("sampled Gaussian (Owen's T, ρ1)", dict(ls="--"))]
+        if any_sos:
+            styles += [("SoS: sampled Gaussian × (1 + Edgeworth error, sos_rate_error)", dict(ls=":", lw=1.6))]
+        _style_legend(ax, styles, "lower left")
+    fig.suptitle("Level-crossing exceedance curves  ·  " +
+                 "; ".join(f"{f.label}: {f.analysis.get('realizations')} × "
+                           f"{float(f.analysis.get('samples')) * f.dx_ft:,.0f} ft" for f in files),
+                 fontsize=9.5)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.93)
+    return _save(fig, out_dir, name)
+
+
+def fig_loads(files, out_dir):
+    name = "loads_exceedance.png"
+    items = []
+    for f in files:  # one panel per file: delta_nz, else its first output with the PSD method
+        outs = sorted((k for k, ch in f.loads.items() if ch.d("level") is not None and "psd_sigma" in ch.attrs),
+                      key=lambda k: (k != "delta_nz", k))
+        if outs:
+            items.append((f, outs[0], f.loads[outs[0]]))
+    if not items:
+        return _skip(name, "no /analysis/loads/<output> with psd_* attributes in the given files")
+    items = items[:3]
+    fig, axes = plt.subplots(1, len(items), figsize=(7.8 * len(items), 5.8), squeeze=False)
+    for ax, (f, k, ch) in zip(axes[0], items):
+        per_h = 3600.0 * f.airspeed_fps  # rates per ft -> per hour of flight
+        unit = ch.unit
+        _rate_points(ax, ch, "C0", per_h, 1.0)
+        s_psd, n0_psd = ch.a("psd_sigma"), ch.a("psd_n0_per_s") * 3600.0
+        s_mc, n0_mc = ch.a("mc_sigma"), ch.a("mc_n0_per_s") * 3600.0
+        rate = float(f.loads_attrs.get("design_rate_per_hour", 2e-5))
+        d_psd, d_mc = ch.a("psd_design_level"), ch.a("mc_design_level")
+        lim_psd, lim_mc = ch.a("psd_limit_increment"), ch.a("mc_limit_increment")
+        xmax = 1.08 * np.nanmax([d_psd, d_mc, lim_psd, lim_mc, ch.d("level").max()])
+        xs = np.linspace(0, xmax, 300)
+        h = []
+        h += ax.plot(xs, n0_psd * np.exp(-0.5 * (xs / s_psd) ** 2), "-", color="C1", lw=1.5,
+                     label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = {n0_psd / 3600:.3g}/s "
+                           f"(Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
+        h += ax.plot(xs, n0_mc * np.exp(-0.5 * (xs / s_mc) ** 2), "--", color="C0", lw=1.0,
+                     label=f"Rice with the Monte-Carlo σ = {s_mc:.4g} {unit}, N0 = {n0_mc / 3600:.3g}/s")
+        from matplotlib.lines import Line2D
+        h.append(Line2D([], [], color="C0", marker="o", ls="none", ms=4,
+                        label="Monte Carlo up-crossings (95 % CI; x: down, ▽: none, upper bound)"))
+        h.append(ax.axhline(rate, color="k", lw=0.7, ls=":", label=f"design rate {rate:g} per hour"))
+        h += ax.plot([d_psd], [rate], "D", color="C1", ms=7, label=f"design level, PSD: {d_psd:.3f} {unit}")
+        lo, hi = ch.a("mc_design_lo"), ch.a("mc_design_hi")
+        h.append(ax.errorbar([d_mc], [rate], xerr=[[d_mc - lo], [hi - d_mc]] if np.isfinite(lo + hi) else None,
+                             fmt="o", color="C0", ms=6, capsize=4,
+                             label=f"design level, MC: {d_mc:.3f} [{lo:.3f}, {hi:.3f}] {unit}"))
+        if np.isfinite(lim_psd) and lim_psd > 0:
+            h.append(ax.axvline(lim_psd, color="C1", lw=1.2, ls="-.",
+                                label=f"limit load increment U_σ Ā, PSD: {lim_psd:.3f} {unit} "
+                                      f"(U_σ = {f.loads_attrs.get('u_sigma_fps', float('nan')):.4g} ft/s)"))
+            llo, lhi = ch.a("mc_limit_lo"), ch.a("mc_limit_hi")
+            h.append(ax.axvspan(llo, lhi, color="C0", alpha=0.15,
+                                label=f"U_σ Ā, MC: {lim_mc:.3f} [{llo:.3f}, {lhi:.3f}] {unit} (95 % CI)"))
+        ax.set_yscale("log")
+        ax.set_ylim(0.1 * rate, 30 * max(n0_psd, n0_mc))
+        ax.set_xlim(0, xmax)
+        ax.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
+        ax.set_ylabel("up-crossings of +y per hour of flight")
+        ax.set_title(f"{k}: {f.label}, {f.analysis.get('realizations')} × "
+                     f"{float(f.analysis.get('samples')) * f.dx_ft / f.airspeed_fps:.0f} s\n"
+                     f"Ā = {ch.a('psd_a_bar'):.4g} (PSD) vs {ch.a('mc_a_bar'):.4g} "
+                     f"[{ch.a('mc_a_bar_lo'):.4g}, {ch.a('mc_a_bar_hi'):.4g}] (MC) {unit} per ft/s",
+                     fontsize=9.5)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(handles=h, fontsize=7, loc="upper right")
+    desc = str(items[0][0].loads_attrs.get("description", ""))
+    if len(desc) > 170:
+        desc = desc[:167] + "..."
+    fig.suptitle("Load exceedance, Monte Carlo vs the PSD method of CS-25.341(b)\n" + desc, fontsize=9)
+    fig.tight_layout()
+    return _save(fig, out_dir, name)
+
+
+# ----------------------------------------------------------------------------------------------
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(
+        description="Draw gustmc's figures (Beal 1993 Figs. 1-7, PSD checks, exceedance vs Rice, "
+                    "loads vs the PSD method) from analysed gustmc-ensemble HDF5 files.")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="gustmc-ensemble files with /analysis (give a von Karman and a Dryden file "
+                        "together for Figs. 1/6 and the SoS-vs-filter exceedance comparison)")
+    p.add_argument("--out", required=True, metavar="DIR", help="directory for the PNGs (created)")
+    p.add_argument("--beal-csv", metavar="FILE",
+                   help="saved stdout of bench/beal_tradeoff (its Markdown tables) or a CSV "
+                        "component,method,delta,time_ratio,err_mean,err_min,err_max [%%]")
+    p.add_argument("--history-ft", type=float, default=50000.0,
+                   help="length of the Fig. 5 histories [ft] (0: whole record; default 50,000 as "
+                        "in the paper)")
+    p.add_argument("--exceedance-components", default="u,w", metavar="LIST",
+                   help="components of the exceedance figure, comma-separated (default u,w)")
+    p.add_argument("--dpi", type=int, default=100)
+    args = p.parse_args(argv)
+    global DPI
+    DPI = args.dpi
+    try:
+        files = [GustFile(path) for path in args.files]
+        os.makedirs(args.out, exist_ok=True)
+        for f in files:
+            print(f"read {f.path}: {f.describe()}")
+        fig_spectra(files, args.out)
+        fig_histories(files, args.out, args.history_ft)
+        fig_sample_hold(files, args.out)
+        fig_beal(args.beal_csv, args.out)
+        for f in files:
+            fig_psd(f, args.out)
+        fig_exceedance(files, args.out, [c.strip() for c in args.exceedance_components.split(",")
+                                         if c.strip()])
+        fig_loads(files, args.out)
+    except UsageError as e:
+        print(f"plot_gustmc.py: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,107 @@
+# CTest example.plot_gustmc: makes two small analysed ensembles (von Karman SoS and Dryden exact
+# filter) with the gustmc binary, draws every figure of examples/plot_gustmc.py from them and
+# checks that each PNG is a non-empty PNG; also checks the script's clear errors for a file
+# without /analysis and for a file that is not HDF5. Prints "SKIP:" (the test's
+# SKIP_REGULAR_EXPRESSION) when no python3 with numpy, h5py and matplotlib is found.
+#   cmake -DGUSTMC=<gustmc binary> -DSCRIPT=<plot_gustmc.py> -DWORK=<scratch dir>
+#         "-DPYTHONS=<candidate interpreters, separated by |>" -P plot_gustmc_test.cmake
+cmake_minimum_required(VERSION 3.20)
+foreach(v GUSTMC SCRIPT WORK PYTHONS)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "plot_gustmc_test.cmake: -D${v}=... missing")
+  endif()
+endforeach()
+
+# The first interpreter that imports all three modules (a pyenv python3 on PATH may lack them
+# while /usr/bin/python3 has Debian's).
+set(python "")
+string(REPLACE "|" ";" PYTHONS "${PYTHONS}")
+foreach(p IN LISTS PYTHONS)
+  if(p AND EXISTS "${p}")
+    execute_process(COMMAND "${p}" -c "import numpy, h5py, matplotlib"
+                    RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(python "${p}")
+      break()
+    endif()
+  endif()
+endforeach()
+if(NOT python)
+  message("SKIP: no python3 with numpy, h5py and matplotlib among [${PYTHONS}] (.ci/setup.sh installs them)")
+  return()
+endif()
+message(STATUS "python: ${python}")
+
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+function(run_checked what)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(last_output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+# Small but complete: 48 realizations x 20,000 ft at Dx = 4 ft; u, v, w (v to check a third
+# PSD panel and the components the exceedance figure leaves out) and the example-747 loads model
+# (the run's default), 2 threads.
+set(common --set run.realizations=48 --set run.length_ft=20000 --set run.threads=2
+           "--set=run.components=[\"u\",\"v\",\"w\"]" --set output.fsync=false --force)
+run_checked("gustmc run (von Karman)" "${GUSTMC}" run ${common} -o vk.h5)
+run_checked("gustmc run (Dryden)" "${GUSTMC}" run ${common} --set turbulence.model=dryden
+            --set generator.method=dryden-exact --set generator.rate_method=filter -o dryden.h5)
+# A file without /analysis, for the error message check.
+run_checked("gustmc run (no analysis)" "${GUSTMC}" run --set run.realizations=16
+            --set run.length_ft=4000 --set analysis.enabled=false --set output.fsync=false
+            --set run.components=[\"u\",\"w\"] --set loads.model=none --force -o bare.h5)
+run_checked("gustmc analyze vk.h5" "${GUSTMC}" analyze vk.h5)
+run_checked("gustmc analyze dryden.h5" "${GUSTMC}" analyze dryden.h5)
+
+# A stand-in for the output of bench/beal_tradeoff (same table layout, two deltas and one SIMD row).
+file(WRITE "${WORK}/beal.txt" [=[
+# Beal (1993) Figs. 2-4 reproduced: K = 99, Dx = 10 ft, 5001 samples, 2 seeds, min of 1 runs
+
+## component u: exact-libm (scalar) 1.000 ms per function
+| method | delta [rad] | time / exact | saving | err / sigma (mean) | [min, max] |
+|---|---|---|---|---|---|
+| beal-small-angle (scalar) | 0.05 | 1.100 | -10.0 % | 0.0008 % | [0.0007, 0.0009] % |
+| beal-small-angle (scalar) | 0.10 | 0.930 | 7.0 % | 0.0054 % | [0.005, 0.006] % |
+| exact-simd fp32 (SIMD) | - | 0.050 | 95.0 % | 1e-05 % | [1e-05, 1e-05] % |
+
+## component w: exact-libm (scalar) 1.000 ms per function
+| method | delta [rad] | time / exact | saving | err / sigma (mean) | [min, max] |
+|---|---|---|---|---|---|
+| beal-small-angle (scalar) | 0.05 | 1.300 | -30.0 % | 0.0007 % | [0.0006, 0.0008] % |
+| beal-small-angle (scalar) | 0.10 | 1.150 | -15.0 % | 0.0048 % | [0.004, 0.005] % |
+| exact-simd fp32 (SIMD) | - | 0.060 | 94.0 % | 1e-05 % | [1e-05, 1e-05] % |
+]=])
+
+run_checked("plot_gustmc.py" "${python}" "${SCRIPT}" vk.h5 dryden.h5 --out figs --beal-csv beal.txt)
+message(STATUS "${last_output}")
+foreach(png fig1_6_spectra fig5_histories fig7_sample_hold fig2_4_beal_tradeoff psd_vk psd_dryden
+            exceedance loads_exceedance)
+  set(f "${WORK}/figs/${png}.png")
+  if(NOT EXISTS "${f}")
+    message(FATAL_ERROR "plot_gustmc.py wrote no ${png}.png")
+  endif()
+  file(SIZE "${f}" size)
+  file(READ "${f}" magic LIMIT 8 HEX)
+  if(size LESS 2000 OR NOT magic STREQUAL "89504e470d0a1a0a")
+    message(FATAL_ERROR "${png}.png is not a drawn PNG (${size} bytes, starts ${magic})")
+  endif()
+endforeach()
+
+# The clear errors: exit status 2 and a message that says what to do.
+execute_process(COMMAND "${python}" "${SCRIPT}" bare.h5 --out figs2 WORKING_DIRECTORY "${WORK}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "has no /analysis group; run `gustmc analyze bare.h5`")
+  message(FATAL_ERROR "file without /analysis: expected exit 2 and the hint, got ${rc}:\n${out}${err}")
+endif()
+execute_process(COMMAND "${python}" "${SCRIPT}" beal.txt --out figs2 WORKING_DIRECTORY "${WORK}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "cannot be opened as an HDF5 file")
+  message(FATAL_ERROR "non-HDF5 file: expected exit 2 and the message, got ${rc}:\n${out}${err}")
+endif()
+message(STATUS "plot_gustmc: 8 figures drawn, both error messages checked")
