@@ -214,8 +214,9 @@ def normal_quantile(p):
 
 def chi2_ratio_band(dof, level=0.99):
     """[lo, hi] of chi2_dof / dof at `level` by Wilson-Hilferty: chi2_p(k) ~ k (1 - 2/(9k) +
-    z_p sqrt(2/(9k)))^3, within 0.5 % of the exact quantile for k >= 10 (the Welch dof here are
-    2 x segments x realizations, hundreds and more)."""
+    z_p sqrt(2/(9k)))^3: the lower 0.5 % point is 3 % low at k = 10 and within 0.2 % for k >= 50,
+    the upper within 0.3 % for k >= 10 (the Welch dof here are about 2 x segments x realizations,
+    hundreds and more; scipy is not a dependency)."""
     dof = np.asarray(dof, dtype=np.float64)
     z = normal_quantile(0.5 + level / 2)
     h = 2.0 / (9.0 * dof)
