@@ -710,6 +710,10 @@ def fig_loads(files, out_dir):
         h += ax.plot(xs, n0_psd * np.exp(-0.5 * (xs / s_psd) ** 2), "-", color="C1", lw=1.5,
                      label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = {n0_psd / 3600:.3g}/s "
                            f"(Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
+        n0_smp = ch.a("psd_n0_sampled_per_s") * 3600.0  # newer files: arccos(rho1) / (2 pi dt)
+        if np.isfinite(n0_smp) and n0_smp > 0:
+            h += ax.plot(xs, n0_smp * np.exp(-0.5 * (xs / s_psd) ** 2), ":", color="C1", lw=1.4,
+                         label=f"PSD σ with the sampled record's N0 = {n0_smp / 3600:.3g}/s (what MC counts)")
         h += ax.plot(xs, n0_mc * np.exp(-0.5 * (xs / s_mc) ** 2), "--", color="C0", lw=1.0,
                      label=f"Rice with the Monte-Carlo σ = {s_mc:.4g} {unit}, N0 = {n0_mc / 3600:.3g}/s")
         from matplotlib.lines import Line2D
