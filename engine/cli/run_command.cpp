@@ -124,8 +124,13 @@ int run_run(const RunArgs& a) {
                   .c_str(),
               gb, static_cast<long long>(s.chunk_rows), static_cast<long long>(s.chunk_columns),
               static_cast<long long>(s.stats.block_realizations));
-  std::printf("  %-4s %14s %14s %9s  %s\n", "comp", "sigma_hat", "sigma_target", "ratio", "unit");
-  for (std::size_t i = 0; i < s.stats.moments.size(); ++i) {
+  if (config.output.store == OutputSettings::Store::statistics)
+    std::printf("  output.store = statistics: /analysis of all %lld realizations, histories of the "
+                "first %lld kept\n",
+                static_cast<long long>(s.stats.realizations),
+                static_cast<long long>(config.output.keep_histories));
+  if (!summary.analysis) std::printf("  %-4s %14s %14s %9s  %s\n", "comp", "sigma_hat", "sigma_target", "ratio", "unit");
+  for (std::size_t i = 0; i < s.stats.moments.size() && !summary.analysis; ++i) {
     const ComponentMoments& m = s.stats.moments[i];
     std::printf("  %-4s %14.6g %14.6g %9.5f  %s\n", std::string(component_name(m.component)).c_str(),
                 m.rms(), s.sigma_target[i], m.rms() / s.sigma_target[i],

@@ -88,6 +88,7 @@ void write_load_comparison(hid_t group, const LoadComparison& l) {
   put(group, "psd_a_bar", l.psd_a_bar);
   put(group, "psd_n0_per_s", l.psd_n0_per_s);
   put(group, "psd_omega_max_rad_s", l.psd_omega_max_rad_s);
+  put(group, "psd_n0_sampled_per_s", l.psd_n0_sampled_per_s);
   put(group, "psd_limit_increment", l.psd_limit_increment);
   put(group, "psd_design_level", l.psd_design_level);
   const std::pair<const char*, const double*> mc[] = {

@@ -1,6 +1,7 @@
 #include "gustmc/component_statistics.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 
 #include "gustmc/error.hpp"
@@ -11,13 +12,6 @@ namespace {
 // Realizations per group: one batched FFT (WelchPsd::block_records) and, in float, one cache line
 // of every sample row.
 constexpr std::int64_t kGroup = std::int64_t(WelchPsd::block_records);
-
-struct RecordResult {
-  double s1 = 0, s2 = 0, s3 = 0, s4 = 0, max = 0, min = 0;
-  std::vector<std::int64_t> up, down;
-  std::vector<double> bins, acov;
-  std::size_t segments = 0;
-};
 
 }  // namespace
 
@@ -33,121 +27,161 @@ ComponentStatistics::ComponentStatistics(std::string name, StatisticsOptions opt
   require(opt_.skip_samples >= 0, "analysis.skip_samples", double(opt_.skip_samples), "[0, samples)");
 }
 
-void ComponentStatistics::add_block(const float* data, std::int64_t n_samples, std::int64_t ld,
-                                    std::int64_t count) {
+void ComponentStatistics::check_length(std::int64_t n_samples) const {
   const std::int64_t n = n_samples - opt_.skip_samples;
   require(n >= 2, "analysis.skip_samples", double(opt_.skip_samples),
           "[0, samples - 2] (nothing left to analyse)");
   if (n_used_ && n != n_used_)
     throw Error(Errc::invalid_input, "analysis", "blocks of different record lengths");
-  n_used_ = n;
+}
+
+void ComponentStatistics::compute_records(const float* data, std::int64_t n_samples, std::int64_t ld,
+                                          std::int64_t begin, std::int64_t end,
+                                          std::int64_t first_index, RecordStatistics* out) const {
+  check_length(n_samples);
+  const std::int64_t n = n_samples - opt_.skip_samples;
   const float* base = data + opt_.skip_samples * ld;
   const std::size_t bins = opt_.welch_segment ? opt_.welch_segment / 2 + 1 : 0;
   const bool do_psd = opt_.welch_segment && std::size_t(n) >= opt_.welch_segment;
   const std::vector<double>& levels = crossings_.levels();
   const std::size_t L = levels.size();
   const std::int64_t lags = opt_.max_lag ? std::min<std::int64_t>(std::int64_t(opt_.max_lag), n - 1) + 1 : 0;
-  const std::int64_t first = realizations();
-  std::vector<RecordResult> res(static_cast<std::size_t>(count));
-  const std::int64_t groups = (count + kGroup - 1) / kGroup;
+  std::vector<double> acc(static_cast<std::size_t>(lags * kGroup));
+  std::vector<double> bin_buf(bins * std::size_t(kGroup));
+  std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
+  // The comparisons of LevelCrossingCounter (float data against double levels), done in float:
+  // with yc the smallest float >= y, a < y <=> a < yc, b >= y <=> b >= yc, a > -y <=> a > -yc and
+  // b <= -y <=> b <= -yc, exactly (no float lies strictly between y and yc). Counts per record
+  // fit in 32 bits (records of at most 10^9 samples).
+  std::vector<float> yc(L);
+  for (std::size_t i = 0; i < L; ++i) {
+    float f = static_cast<float>(levels[i]);
+    if (double(f) < levels[i]) f = std::nextafter(f, INFINITY);
+    yc[i] = f;
+  }
   // Every accumulator is per realization and runs over the samples in order, in loops over the
   // realizations of a group (contiguous in the SoA layout, so they vectorize): each realization's
   // numbers are the same whatever group, block or thread it is in. The loops run over whole groups
   // of kGroup lanes: blocks are padded to 16 realizations (EnsembleBuffer, the generators' lane
-  // multiples), and the lanes past `count` are computed and dropped.
-#pragma omp parallel
-  {
-    std::vector<double> acc(static_cast<std::size_t>(lags * kGroup));
-    std::vector<double> bin_buf(bins * std::size_t(kGroup));
-    std::vector<std::int64_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t gi = 0; gi < groups; ++gi) {
-      const std::int64_t r0 = gi * kGroup, m = std::min(kGroup, count - r0);
-      double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
-      float mx[kGroup], mn[kGroup];
-      for (std::int64_t g = 0; g < kGroup; ++g) mx[g] = mn[g] = base[r0 + g];
-      std::fill(up.begin(), up.end(), 0);
-      std::fill(down.begin(), down.end(), 0);
-      for (std::int64_t k = 0; k < n; ++k) {
-        const float* row = base + k * ld + r0;
+  // multiples), and the lanes past `end` are computed and dropped.
+  for (std::int64_t r0 = begin; r0 < end; r0 += kGroup) {
+    const std::int64_t m = std::min(kGroup, end - r0);
+    double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
+    float mx[kGroup], mn[kGroup];
+    for (std::int64_t g = 0; g < kGroup; ++g) mx[g] = mn[g] = base[r0 + g];
+    std::fill(up.begin(), up.end(), 0);
+    std::fill(down.begin(), down.end(), 0);
+    for (std::int64_t k = 0; k < n; ++k) {
+      const float* row = base + k * ld + r0;
+      for (std::int64_t g = 0; g < kGroup; ++g) {
+        const double v = row[g], v2 = v * v;
+        s1[g] += v;
+        s2[g] += v2;
+        s3[g] += v2 * v;
+        s4[g] += v2 * v2;
+        mx[g] = std::max(mx[g], row[g]);
+        mn[g] = std::min(mn[g], row[g]);
+      }
+      if (k + 1 == n) break;
+      const float* next = row + ld;
+      // up: x_k < y <= x_{k+1} at +y; down: x_k > -y >= x_{k+1} at -y (LevelCrossingCounter)
+      for (std::size_t i = 0; i < L; ++i) {
+        const float y = yc[i];
+        std::int32_t* u = up.data() + i * kGroup;
+        std::int32_t* d = down.data() + i * kGroup;
         for (std::int64_t g = 0; g < kGroup; ++g) {
-          const double v = row[g], v2 = v * v;
-          s1[g] += v;
-          s2[g] += v2;
-          s3[g] += v2 * v;
-          s4[g] += v2 * v2;
-          mx[g] = std::max(mx[g], row[g]);
-          mn[g] = std::min(mn[g], row[g]);
-        }
-        if (k + 1 == n) break;
-        const float* next = row + ld;
-        // up: x_k < y <= x_{k+1} at +y; down: x_k > -y >= x_{k+1} at -y (LevelCrossingCounter)
-        for (std::size_t i = 0; i < L; ++i) {
-          const double y = levels[i];
-          std::int64_t* u = up.data() + i * kGroup;
-          std::int64_t* d = down.data() + i * kGroup;
-          for (std::int64_t g = 0; g < kGroup; ++g) {
-            const double a = row[g], b = next[g];
-            u[g] += (a < y) & (b >= y);
-            d[g] += (a > -y) & (b <= -y);
-          }
-        }
-      }
-      const bool do_acov = lags && (opt_.acov_realizations == 0 ||
-                                    first + r0 < opt_.acov_realizations);
-      if (do_acov) {
-        std::fill(acc.begin(), acc.end(), 0.0);
-        for (std::int64_t k = 0; k < n; ++k) {
-          const float* row = base + k * ld + r0;
-          const std::int64_t lmax = std::min(lags, n - k);
-          for (std::int64_t l = 0; l < lmax; ++l) {
-            const float* other = row + l * ld;
-            double* a = acc.data() + l * kGroup;
-            for (std::int64_t g = 0; g < kGroup; ++g) a[g] += double(row[g]) * double(other[g]);
-          }
-        }
-      }
-      std::size_t segments = 0;
-      if (do_psd) {
-        std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
-        segments = welch_.block_sums(base + r0, std::size_t(n), ld, std::size_t(m), bin_buf.data());
-      }
-      for (std::int64_t g = 0; g < m; ++g) {
-        RecordResult& o = res[static_cast<std::size_t>(r0 + g)];
-        o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
-        o.max = mx[g], o.min = mn[g];
-        o.up.resize(L);
-        o.down.resize(L);
-        for (std::size_t i = 0; i < L; ++i) {
-          o.up[i] = up[i * kGroup + std::size_t(g)];
-          o.down[i] = down[i * kGroup + std::size_t(g)];
-        }
-        if (do_psd) {
-          o.segments = segments;
-          o.bins.resize(bins);
-          for (std::size_t b = 0; b < bins; ++b) o.bins[b] = bin_buf[b * std::size_t(m) + std::size_t(g)];
-        }
-        if (do_acov && (opt_.acov_realizations == 0 || first + r0 + g < opt_.acov_realizations)) {
-          o.acov.resize(std::size_t(lags));
-          for (std::int64_t l = 0; l < lags; ++l) o.acov[std::size_t(l)] = acc[std::size_t(l * kGroup + g)] / double(n - l);
+          const float a = row[g], b = next[g];
+          u[g] += (a < y) & (b >= y);
+          d[g] += (a > -y) & (b <= -y);
         }
       }
     }
+    auto wants_acov = [&](std::int64_t r) {
+      return lags && (opt_.acov_realizations == 0 || first_index + r < opt_.acov_realizations);
+    };
+    if (wants_acov(r0)) {
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (std::int64_t k = 0; k < n; ++k) {
+        const float* row = base + k * ld + r0;
+        const std::int64_t lmax = std::min(lags, n - k);
+        for (std::int64_t l = 0; l < lmax; ++l) {
+          const float* other = row + l * ld;
+          double* a = acc.data() + l * kGroup;
+          for (std::int64_t g = 0; g < kGroup; ++g) a[g] += double(row[g]) * double(other[g]);
+        }
+      }
+    }
+    std::size_t segments = 0;
+    if (do_psd) {
+      std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
+      segments = welch_.block_sums(base + r0, std::size_t(n), ld, std::size_t(m), bin_buf.data());
+    }
+    for (std::int64_t g = 0; g < m; ++g) {
+      RecordStatistics& o = out[r0 + g - begin];
+      o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
+      o.max = mx[g], o.min = mn[g];
+      o.up.resize(L);
+      o.down.resize(L);
+      for (std::size_t i = 0; i < L; ++i) {
+        o.up[i] = up[i * kGroup + std::size_t(g)];
+        o.down[i] = down[i * kGroup + std::size_t(g)];
+      }
+      o.segments = segments;
+      o.bins.clear();
+      if (do_psd) {
+        o.bins.resize(bins);
+        for (std::size_t b = 0; b < bins; ++b) o.bins[b] = bin_buf[b * std::size_t(m) + std::size_t(g)];
+      }
+      o.acov.clear();
+      if (wants_acov(r0 + g)) {
+        o.acov.resize(std::size_t(lags));
+        for (std::int64_t l = 0; l < lags; ++l)
+          o.acov[std::size_t(l)] = acc[std::size_t(l * kGroup + g)] / double(n - l);
+      }
+    }
   }
+}
+
+void ComponentStatistics::add_records(const RecordStatistics* records, std::int64_t count,
+                                      std::int64_t n_samples) {
+  check_length(n_samples);
+  const std::int64_t n = n_samples - opt_.skip_samples;
+  n_used_ = n;
   for (std::int64_t r = 0; r < count; ++r) {  // fixed order
-    const RecordResult& o = res[static_cast<std::size_t>(r)];
+    const RecordStatistics& o = records[r];
     s1_ += o.s1;
     s2_ += o.s2;
     s3_ += o.s3;
     s4_ += o.s4;
     sigma_r_.push_back(std::sqrt(o.s2 / double(n)));
-    if (do_psd) welch_.add_record_sums(o.bins.data(), o.segments);
+    if (!o.bins.empty()) welch_.add_record_sums(o.bins.data(), o.segments);
     if (!o.acov.empty()) {
       for (std::size_t l = 0; l < acov_sum_.size() && l < o.acov.size(); ++l) acov_sum_[l] += o.acov[l];
       ++acov_records_;
     }
     crossings_.add_counts(o.up.data(), o.down.data(), o.max, o.min, n);
   }
+}
+
+void ComponentStatistics::add_block(const float* data, std::int64_t n_samples, std::int64_t ld,
+                                    std::int64_t count) {
+  check_length(n_samples);
+  std::vector<RecordStatistics> res(static_cast<std::size_t>(count));
+  const std::int64_t groups = (count + kGroup - 1) / kGroup;
+  const std::int64_t first = realizations();
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t gi = 0; gi < groups; ++gi) {
+    try {
+      compute_records(data, n_samples, ld, gi * kGroup, std::min(count, (gi + 1) * kGroup), first,
+                      res.data() + gi * kGroup);
+    } catch (...) {
+#pragma omp critical(gustmc_statistics_failure)
+      failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  add_records(res.data(), count, n_samples);
 }
 
 double ComponentStatistics::mean() const { return s1_ / (double(n_used_) * double(realizations())); }

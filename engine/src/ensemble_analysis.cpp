@@ -206,9 +206,82 @@ EnsembleAnalysis::EnsembleAnalysis(const RunConfig& config, const std::vector<Co
   }
 }
 
+struct EnsembleAnalysis::Slot {
+  std::int64_t row = -1;  // -1: free
+  std::vector<std::vector<RecordStatistics>> records;  // [channel][realization in block]
+  std::vector<float> loads;                            // response histories [output][sample][ld]
+  std::int64_t prepared = 0;
+};
+
 EnsembleAnalysis::~EnsembleAnalysis() = default;
 
+EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, const BatchView<float>& block) {
+  std::lock_guard lock(slots_mutex_);
+  Slot* free = nullptr;
+  for (auto& s : slots_) {
+    if (s->row == row) return *s;
+    if (s->row < 0 && !free) free = s.get();
+  }
+  if (!free) free = slots_.emplace_back(std::make_unique<Slot>()).get();
+  free->row = row;
+  free->prepared = 0;
+  free->records.resize(stats_.size());
+  for (auto& r : free->records) r.resize(std::size_t(block.ld));
+  if (loads_) free->loads.assign(std::size_t(loads_->system.n_outputs * block.n_samples * block.ld), 0.0f);
+  return *free;
+}
+
+void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                                    const BatchView<float>& block) {
+  Slot& s = slot_for(row, block);
+  std::size_t ch = 0;
+  for (Component c : components_) {
+    if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
+    stats_[ch].compute_records(block[c], block.n_samples, block.ld, begin, end, row,
+                               s.records[ch].data() + begin);
+    ++ch;
+  }
+  if (loads_) {
+    const std::size_t per = std::size_t(block.n_samples * block.ld);
+    std::vector<float*> outs;
+    for (int i = 0; i < loads_->system.n_outputs; ++i) outs.push_back(s.loads.data() + std::size_t(i) * per);
+    run_loads_response_range(*loads_, block, begin, end, outs.data());
+    for (float* o : outs) {
+      stats_[ch].compute_records(o, block.n_samples, block.ld, begin, end, row,
+                                 s.records[ch].data() + begin);
+      ++ch;
+    }
+  }
+  std::lock_guard lock(slots_mutex_);
+  s.prepared += end - begin;
+}
+
 void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) {
+  Slot* prepared = nullptr;
+  {
+    std::lock_guard lock(slots_mutex_);
+    for (auto& s : slots_)
+      if (s->row == row) prepared = s.get();
+  }
+  if (prepared && prepared->prepared == count) {
+    for (std::size_t ch = 0; ch < stats_.size(); ++ch)
+      stats_[ch].add_records(prepared->records[ch].data(), count, block.n_samples);
+    if (loads_ && loads_sink_) {
+      const std::size_t per = std::size_t(block.n_samples * block.ld);
+      std::vector<float*> outs;
+      for (int i = 0; i < loads_->system.n_outputs; ++i)
+        outs.push_back(prepared->loads.data() + std::size_t(i) * per);
+      loads_sink_(row, count, outs, block.ld);
+    }
+    realizations_ += count;
+    std::lock_guard lock(slots_mutex_);
+    prepared->row = -1;
+    return;
+  }
+  if (prepared) {  // partly prepared: a driver that prepares some rows only; start again
+    std::lock_guard lock(slots_mutex_);
+    prepared->row = -1;
+  }
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
@@ -339,10 +412,9 @@ AnalysisResults EnsembleAnalysis::results() const {
         std::snprintf(buf, sizeof buf,
                       "%s: levels >= %.3g sigma lie where a %d-term SoS is not Gaussian (kurtosis "
                       "3 - 3/(2K) = %.5f, crossing rates off by > 10 %% by Edgeworth; no value can "
-                      "exceed A K = %.4g %s): use more terms (generator.terms) or a filter method "
-                      "(dryden-exact) for these levels",
-                      m.name.c_str(), first_bad, m.sos_terms, 3.0 - 1.5 / m.sos_terms, bound,
-                      m.unit.c_str());
+                      "exceed A K = %.3g sigma): use more terms (generator.terms) or a filter "
+                      "method (dryden-exact) for these levels",
+                      m.name.c_str(), first_bad, m.sos_terms, 3.0 - 1.5 / m.sos_terms, bound / sig);
         r.warnings.push_back(buf);
       }
     }
@@ -368,6 +440,7 @@ AnalysisResults EnsembleAnalysis::results() const {
       lc.psd_a_bar = p.a_bar;
       lc.psd_n0_per_s = p.n0_per_s;
       lc.psd_omega_max_rad_s = p.omega_max_rad_s;
+      lc.psd_n0_sampled_per_s = std::acos(ch.model.rho1) / (2.0 * kPi * loads_->dt_s);
       lc.psd_limit_increment = loads_->u_sigma_fps * p.a_bar;
       lc.psd_design_level = rice_level(p.n0_per_s * 3600.0, p.sigma_y, rate);
       lc.mc_sigma = ch.sigma_hat;
@@ -428,8 +501,19 @@ std::string format_analysis_table(const AnalysisResults& r) {
   o << "  (sigma_gen: the variance the generator is built to produce; N0_Rice: Rice's N0 over "
        "[0, band] of the spectrum; N3/Rice: up-crossings of +3 sigma counted / the sampled-Gaussian "
        "prediction)\n";
-  for (const ChannelResult& c : r.channels)
-    for (const std::string& w : c.warnings) o << "  warning: " << w << "\n";
+  {  // the SoS tail warning once for all channels that carry it
+    std::string names;
+    const ChannelResult* first = nullptr;
+    for (const ChannelResult& c : r.channels)
+      if (!c.warnings.empty()) {
+        names += (names.empty() ? "" : " ") + c.model.name;
+        if (!first) first = &c;
+      }
+    if (first) {
+      const std::string& w = first->warnings.front();
+      o << "  warning (" << names << "): " << w.substr(w.find(": ") + 2) << "\n";
+    }
+  }
   if (!r.loads.empty() && r.loads_model) {
     const LoadsModel& lm = *r.loads_model;
     o << "loads: " << lm.description << "\n";
@@ -450,7 +534,8 @@ std::string format_analysis_table(const AnalysisResults& r) {
       };
       row("sigma_y", l.psd_sigma, l.mc_sigma, l.mc_sigma_lo, l.mc_sigma_hi);
       row("A_bar (per ft/s)", l.psd_a_bar, l.mc_a_bar, l.mc_a_bar_lo, l.mc_a_bar_hi);
-      row("N0 (per s)", l.psd_n0_per_s, l.mc_n0_per_s, l.mc_n0_lo, l.mc_n0_hi);
+      row("N0, Rice (per s)", l.psd_n0_per_s, l.mc_n0_per_s, l.mc_n0_lo, l.mc_n0_hi);
+      row("N0, sampled at dt (per s)", l.psd_n0_sampled_per_s, l.mc_n0_per_s, l.mc_n0_lo, l.mc_n0_hi);
       if (g) {
         row("limit load 1 g + U_s A_bar", 1 + l.psd_limit_increment, 1 + l.mc_limit_increment,
             1 + l.mc_limit_lo, 1 + l.mc_limit_hi);

@@ -150,6 +150,21 @@ std::vector<Attribute> LoadsModel::attributes() const {
           {"design_rate_per_hour", design_rate_per_hour}};
 }
 
+void run_loads_response_range(const LoadsModel& model, const BatchView<float>& gusts,
+                              std::int64_t r0, std::int64_t r1, float* const* out) {
+  const DiscreteStateSpace& d = model.discrete;
+  const kernels::LtiMatrices mats{d.n_states,      d.n_inputs,  d.n_outputs, d.Phi.data(),
+                                  d.Gamma0.data(), d.Gamma1.data(), d.C.data(), d.D.data()};
+  std::vector<const float*> in;
+  for (Component g : model.inputs) {
+    if (!gusts[g]) throw Error(Errc::invalid_input, "loads.inputs", "gust input not generated");
+    in.push_back(gusts[g]);
+  }
+  const std::int64_t ld = gusts.ld;
+  std::vector<double> x(static_cast<std::size_t>(d.n_states * ld), 0.0), next(x.size());
+  kernels::lti_response(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x.data(), next.data());
+}
+
 void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, std::int64_t count,
                         float* const* out) {
   const DiscreteStateSpace& d = model.discrete;

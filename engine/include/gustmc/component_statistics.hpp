@@ -24,6 +24,14 @@ struct StatisticsOptions {
   std::int64_t acov_realizations = 0;
 };
 
+/// What one record contributes; computed anywhere (any thread), merged in realization order.
+struct RecordStatistics {
+  double s1 = 0, s2 = 0, s3 = 0, s4 = 0, max = 0, min = 0;
+  std::vector<std::int64_t> up, down;  ///< per level
+  std::vector<double> bins, acov;      ///< Welch periodogram sums; unbiased autocovariance
+  std::size_t segments = 0;
+};
+
 class ComponentStatistics {
  public:
   /// `name` labels the channel (a gust component or a load output).
@@ -33,6 +41,15 @@ class ComponentStatistics {
   /// Realizations [0, count) of a block, in the order they follow the previous blocks. The rows
   /// must be readable up to count rounded up to 16 (the padding is read and ignored).
   void add_block(const float* data, std::int64_t n_samples, std::int64_t ld, std::int64_t count);
+
+  /// The two halves of add_block, for drivers that compute records where the data are hot
+  /// (run_ensemble's generating threads): records [begin, end) of a block into out[0 ... end -
+  /// begin) (serial, const, safe to call concurrently for disjoint ranges; begin a multiple of 16;
+  /// `first_index` = index of the block's realization 0 in the run), then add_records() in order.
+  void compute_records(const float* data, std::int64_t n_samples, std::int64_t ld,
+                       std::int64_t begin, std::int64_t end, std::int64_t first_index,
+                       RecordStatistics* out) const;
+  void add_records(const RecordStatistics* records, std::int64_t count, std::int64_t n_samples);
 
   const std::string& name() const noexcept { return name_; }
   std::int64_t realizations() const noexcept { return static_cast<std::int64_t>(sigma_r_.size()); }
@@ -51,6 +68,7 @@ class ComponentStatistics {
   const LevelCrossingCounter& crossings() const noexcept { return crossings_; }
 
  private:
+  void check_length(std::int64_t n_samples) const;
   std::string name_;
   StatisticsOptions opt_;
   double s1_ = 0, s2_ = 0, s3_ = 0, s4_ = 0;

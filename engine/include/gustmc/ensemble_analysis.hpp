@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -76,6 +77,9 @@ struct ChannelResult {
 struct LoadComparison {
   std::string output, unit;
   double psd_sigma = 0, psd_a_bar = 0, psd_n0_per_s = 0, psd_omega_max_rad_s = 0;
+  /// The zero up-crossing rate a record sampled at dt shows for the PSD method's spectrum (the
+  /// sampled-Gaussian rate arccos(rho1) / (2 pi dt)): what the Monte-Carlo count estimates.
+  double psd_n0_sampled_per_s = 0;
   double psd_limit_increment = 0;  ///< U_sigma A-bar
   double psd_design_level = 0;     ///< Rice level at design_rate_per_hour
   double mc_sigma = 0, mc_sigma_lo = 0, mc_sigma_hi = 0;
@@ -113,6 +117,11 @@ class EnsembleAnalysis final : public BlockSink {
                                               const std::vector<float*>& outputs, std::int64_t ld)>;
   void set_loads_history_sink(LoadsHistorySink sink) { loads_sink_ = std::move(sink); }
 
+  /// On run_ensemble's generating threads: the statistics (and loads response) of realizations
+  /// [begin, end) of the block at `row` while the data are in cache; write_block then only merges
+  /// them in order. Without prepare_rows (gustmc analyze), write_block computes everything.
+  void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    const BatchView<float>& block) override;
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
   AnalysisResults results() const;
   const std::optional<LoadsModel>& loads() const noexcept { return loads_; }
@@ -124,6 +133,10 @@ class EnsembleAnalysis final : public BlockSink {
   std::vector<ComponentStatistics> stats_;
   std::optional<LoadsModel> loads_;
   std::vector<float> load_buffer_;
+  struct Slot;  // the per-record results of one block in flight (prepare_rows -> write_block)
+  Slot& slot_for(std::int64_t row, const BatchView<float>& block);
+  std::mutex slots_mutex_;
+  std::vector<std::unique_ptr<Slot>> slots_;
   std::int64_t realizations_ = 0;
   LoadsHistorySink loads_sink_;
 };

@@ -41,5 +41,8 @@ std::optional<LoadsModel> make_loads_model(const RunConfig& config);
 /// OpenMP across groups of realizations, each realization's arithmetic independent of the split.
 void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, std::int64_t count,
                         float* const* out);
+/// The same for realizations [r0, r1) only, on the calling thread.
+void run_loads_response_range(const LoadsModel& model, const BatchView<float>& gusts,
+                              std::int64_t r0, std::int64_t r1, float* const* out);
 
 }  // namespace gustmc
