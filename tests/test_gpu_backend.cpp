@@ -287,6 +287,22 @@ TEST(GpuBackend, ConcurrentCallsFromThreadsMatchOneCall) {
   EXPECT_TRUE(has_device);
 }
 
+TEST(GpuBackend, DefaultChunkingMatchesSmallChunks) {
+  GUSTMC_REQUIRE_GPU();
+  // default options: the chunk from the device budget (one chunk here) vs 256-realization chunks
+  auto cpu = std::make_shared<SosEnsemble>(sos_config("reinsch", "float", "randomized"));
+  auto big = make_cuda_generator(cpu, CudaGeneratorOptions{});
+  auto small = make_cuda_generator(cpu, small_chunks());
+  EXPECT_GE(big->chunk_realizations(), 256);
+  EXPECT_EQ(big->chunk_realizations() % 256, 0);
+  const std::int64_t count = 1000;
+  Batch a(*big, count), b(*small, count);
+  big->generate(12, 345, count, a.view);
+  small->generate(12, 345, count, b.view);
+  for (Component c : cpu->components()) EXPECT_EQ(bit_mismatches(a, b, c, count), 0);
+  big->generate_device_only(12, 345, count);  // the benchmark path runs
+}
+
 TEST(GpuBackend, UnportedMethodIsRefused) {
   GUSTMC_REQUIRE_GPU();
   auto cpu = std::make_shared<SosEnsemble>(sos_config("beal-small-angle", "float", "fixed"));

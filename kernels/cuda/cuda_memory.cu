@@ -50,6 +50,9 @@ void copy_d2h(void* dst, const void* src, std::size_t bytes) {
 }
 void copy_h2d(void* dst, const void* src, std::size_t bytes) {
   check(cudaMemcpy(dst, src, bytes, cudaMemcpyHostToDevice), "cudaMemcpy(H2D)");
+  // From pageable memory cudaMemcpy may return before the DMA lands, and the launches that read
+  // the data run on non-blocking streams (not ordered after the legacy stream): wait here.
+  check(cudaDeviceSynchronize(), "cudaDeviceSynchronize after H2D");
 }
 void device_synchronize() { check(cudaDeviceSynchronize(), "cudaDeviceSynchronize"); }
 

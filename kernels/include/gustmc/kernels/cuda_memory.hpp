@@ -30,7 +30,7 @@ void copy_h2d_async(void* dst_device, const void* src_host, std::size_t bytes, S
 void copy_d2h_2d_async(void* dst_host, std::size_t dpitch, const void* src_device, std::size_t spitch,
                        std::size_t width, std::size_t rows, Stream s);
 void copy_d2h(void* dst_host, const void* src_device, std::size_t bytes);
-void copy_h2d(void* dst_device, const void* src_host, std::size_t bytes);
+void copy_h2d(void* dst_device, const void* src_host, std::size_t bytes);  ///< complete on return
 void device_synchronize();
 
 /// Owning device array (plan-style: allocated once, freed on destruction).

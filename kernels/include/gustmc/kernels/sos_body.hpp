@@ -8,6 +8,8 @@
 //   from the exact integer phase every M samples; finally scale by A and store (or add) the tile.
 // Anchors sit at global multiples of M and every lane runs the same instructions, so realization r
 // is the same bits whatever block, batch or thread computes it.
+// The GPU runs the same group bodies in a device form (sos_column_tile, below): one realization per
+// thread, precomputed [K][ld] tables instead of the per-call stack arrays, a shared-memory tile.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -232,8 +234,9 @@ struct TileCtx {
   int rows;            // even
   // Strides between terms of a->phase0 (ld_phase), of a->dphase and the coefficient tables
   // (ld_incr), and between rows of acc (ld_acc). The CPU sets all three to a->lanes; the device
-  // form (sos_column_tile) reads one column of [K][ld] tables, shared increments with ld_incr = 0
-  // when the frequencies are fixed, and a shared-memory tile with ld_acc = threads per block.
+  // form (sos_column_tile) reads one column of [K][ld] tables, one [K] row of increments and
+  // coefficients shared by all realizations (ld_incr = 1) when the frequencies are fixed, and a
+  // shared-memory tile with ld_acc = threads per block.
   std::int64_t ld_phase = 0, ld_incr = 0, ld_acc = 0;
   GUSTMC_HD std::int64_t poff(int k, int v) const { return static_cast<std::int64_t>(k) * ld_phase + v * W; }
   GUSTMC_HD std::int64_t coff(int k, int v) const { return static_cast<std::int64_t>(k) * ld_incr + v * W; }
