@@ -55,7 +55,7 @@ int main() {
   ss.set("loads.A", sys.A);
   ss.set("loads.B", sys.B);
   ss.set("loads.C", sys.C);
-  ss.set("loads.outputs", std::vector<std::string>{"delta_nz", "q"});
+  ss.set("loads.outputs", std::vector<std::string>{"delta_nz", "pitch_rate"});
   ss.set("loads.output_units", std::vector<std::string>{"g", "rad/s"});
   const LoadsModel user = *make_loads_model(resolve_run_config(ss));
   if (user.discrete.Phi != loads.discrete.Phi || user.discrete.Gamma1 != loads.discrete.Gamma1) {

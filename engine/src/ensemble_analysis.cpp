@@ -1,5 +1,6 @@
 #include "gustmc/ensemble_analysis.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
@@ -124,6 +125,22 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
       }
     }
     const double band = m.band_rad_per_ft;
+    // The spectrum of the sampled sequence, what the Welch estimate converges to: an SoS holds
+    // nothing above its band (no aliasing); a filter method samples the continuous process, whose
+    // spectrum folds about the Nyquist frequency, Phi_s(Omega) = sum_k Phi(|Omega + 2 pi k / Dx|)
+    // (k = -M ... M, the two tails beyond |k| = M by the integral of Phi).
+    if (is_sos(method)) {
+      m.psd = [s, band](double w) { return w <= band ? s.psd(w) : 0.0; };
+    } else {
+      constexpr int M = 256;
+      const double fold = 2.0 * kPi / dx;
+      const double tail = 2.0 * (s.variance() - s.cumulative(fold * (M + 0.5))) / fold;
+      m.psd = [s, fold, tail](double w) {
+        double p = s.psd(w);
+        for (int k = 1; k <= M; ++k) p += s.psd(k * fold + w) + s.psd(k * fold - w);
+        return p + tail;
+      };
+    }
     m.m0_band = integrate_band([&](double w) { return s.psd(w); }, band);
     m.m2_band = integrate_band([&](double w) { return w * w * s.psd(w); }, band);
     if (m.autocorrelation && (is_sos(method) ? config.generator.frequency_mode == "fixed" : true))
@@ -146,25 +163,58 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
       m.unit = sys.output_units[std::size_t(i)];
       m.is_load = true;
       m.skip_samples = loads->skip_samples;
-      // Phi_y(Omega) = sum_j |H_ij(j Omega V)|^2 Phi_j(Omega): spatial, per rad/ft.
+      // Continuous: Phi_y(Omega) = sum_j |H_ij(j Omega V)|^2 Phi_j(Omega) (spatial, per rad/ft):
+      // Rice's N0 and the PSD method. Sampled: the response sequence of the discretized model to
+      // the sampled gusts, Phi_y,s = sum_j |H_d,ij(e^{j Omega Dx})|^2 Phi_j,s(Omega) on
+      // [0, pi/Dx], with H_d(z) = C (z I - Phi)^-1 (Gamma0 + Gamma1 (z - 1)) + D (first-order
+      // hold): what the Welch estimate, the autocovariance and the sampled crossings see.
       auto H = std::make_shared<const FrequencyResponse>(sys);
-      m.psd = [H, in, i, V](double w) {
+      auto continuous = [H, in, i, V](double w) {
         double p = 0;
-        for (const auto& [j, s] : in) p += std::norm((*H)(i, j, w * V)) * s.psd(w);
+        for (const auto& [j, sp] : in) p += std::norm((*H)(i, j, w * V)) * sp.psd(w);
         return p;
       };
       m.band_rad_per_ft = gust_band;
-      m.m0_band = integrate_band(m.psd, gust_band);
-      m.m2_band = integrate_band([&](double w) { return w * w * m.psd(w); }, gust_band);
-      m.sigma_expected = std::sqrt(m.m0_band);
-      m.sigma_spec = std::sqrt(integrate_band(m.psd, nyquist));
-      // R_y(xi) = int_0^band Phi_y cos(Omega xi): Phi_y tabulated once on a uniform grid and
-      // integrated by Simpson's rule (2^15 intervals: >= 60 points per period of cos at the
-      // longest lag the analysis asks for, and per width of the response's resonance).
+      m.m0_band = integrate_band(continuous, gust_band);
+      m.m2_band = integrate_band([&](double w) { return w * w * continuous(w); }, gust_band);
+      m.sigma_spec = std::sqrt(m.m0_band);
+      const DiscreteStateSpace& d = loads->discrete;
+      const int n = d.n_states, mi = d.n_inputs;
+      std::vector<std::function<double(double)>> input_psd;
+      for (const auto& [j, sp] : in)
+        for (std::size_t k = 0; k < config.components.size(); ++k)
+          if (config.components[k] == loads->inputs[std::size_t(j)]) input_psd.push_back(out[k].psd);
+      auto sampled = [d, n, mi, i, dx, input_psd](double w) {
+        using Mat = Eigen::MatrixXcd;
+        const std::complex<double> z = std::polar(1.0, w * dx);
+        Mat A = -Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(d.Phi.data(), n, n)
+                     .cast<std::complex<double>>();
+        A.diagonal().array() += z;
+        const Mat G = Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(d.Gamma0.data(), n, mi)
+                          .cast<std::complex<double>>() +
+                      (z - 1.0) * Eigen::Map<const Eigen::Matrix<double, -1, -1, Eigen::RowMajor>>(
+                                      d.Gamma1.data(), n, mi)
+                                      .cast<std::complex<double>>();
+        const Mat X = A.partialPivLu().solve(G);
+        double p = 0;
+        for (int j = 0; j < mi; ++j) {
+          std::complex<double> y = d.D[std::size_t(i * mi + j)];
+          for (int k = 0; k < n; ++k) y += d.C[std::size_t(i * n + k)] * X(k, j);
+          p += std::norm(y) * input_psd[std::size_t(j)](w);
+        }
+        return p;
+      };
+      // Tabulated once on [0, pi/Dx] and integrated by Simpson's rule (2^15 intervals: >= 200
+      // points per period of cos(l Omega Dx) up to the longest lag, l = 256).
       constexpr int N = 1 << 15;
       auto table = std::make_shared<std::vector<double>>(N + 1);
-      const double h = gust_band / N;
-      for (int k = 0; k <= N; ++k) (*table)[std::size_t(k)] = m.psd(h * k);
+      const double h = nyquist / N;
+      for (int k = 0; k <= N; ++k) (*table)[std::size_t(k)] = sampled(h * k);
+      m.psd = [table, h](double w) {
+        const double u = std::clamp(w / h, 0.0, double(N));
+        const int k = std::min(int(u), N - 1);
+        return (*table)[std::size_t(k)] + (u - k) * ((*table)[std::size_t(k + 1)] - (*table)[std::size_t(k)]);
+      };
       m.autocorrelation = [table, h](double xi) {
         double sum = 0;
         for (int k = 0; k <= N; ++k) {
@@ -173,6 +223,7 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
         }
         return sum * h / 3.0;
       };
+      m.sigma_expected = std::sqrt(m.autocorrelation(0.0));
       m.rho1 = m.autocorrelation(dx) / m.autocorrelation(0.0);
       out.push_back(std::move(m));
     }
@@ -339,6 +390,10 @@ AnalysisResults EnsembleAnalysis::results() const {
       r.omega = s.psd().omega();
       r.psd_hat = s.psd().psd();
       std::size_t inside = 0, tested = 0;
+      // The chi-square band holds for Gaussian records (the filter methods and their loads). An
+      // SoS record is K lines, the same in every segment: its bins are sums of a few lines
+      // (Poisson-like counts of lines per bin with randomized frequencies), so no band is tested.
+      const bool lines = is_sos(config_.generator.method);
       for (std::size_t k = 0; k < r.omega.size(); ++k) {
         r.psd_dof.push_back(s.psd().dof(k));
         r.psd_target.push_back(m.psd ? m.psd(r.omega[k]) : NAN);
@@ -349,7 +404,7 @@ AnalysisResults EnsembleAnalysis::results() const {
         inside += ratio >= boost::math::quantile(chi, 0.005) / r.psd_dof.back() &&
                   ratio <= boost::math::quantile(chi, 0.995) / r.psd_dof.back();
       }
-      r.psd_bins_inside_99 = tested ? double(inside) / double(tested) : NAN;
+      r.psd_bins_inside_99 = tested && !lines ? double(inside) / double(tested) : NAN;
     }
     r.acov_hat = s.autocovariance();
     for (std::size_t l = 0; l < r.acov_hat.size(); ++l) {

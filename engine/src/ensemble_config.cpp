@@ -121,8 +121,8 @@ std::unique_ptr<EnsembleGenerator> make_generator(const RunConfig& config) {
         std::string msg = e.what();
         msg = msg.substr(std::min(msg.size(), e.field().size() + 2));  // drop "<field>: "
         if (std::string_view(key).find("tail_arm") != std::string_view::npos)
-          msg += " (the tail arm is required for q, r by differences; or set "
-                 "generator.rate_method = \"filter\")";
+          msg = "not set: q, r by differences (Beal Eqs. 45-46) need the c.g.-to-tail distance "
+                "[ft], > 0; or set generator.rate_method = \"filter\"";
         throw Error(e.code(), key, msg);
       }
     throw;

@@ -55,7 +55,7 @@ std::optional<LoadsModel> make_loads_model(const RunConfig& c) {
                     " (S = 5500 ft^2, c = 27.31 ft, W = 636,636 lbf, I_y = 33.1e6 slug ft^2), rigid "
                     "plunge and pitch with Kussner lift growth (Jones), ISA density at " +
                     format_number(std::min(c.parameters.altitude_ft, 36089.0)) + " ft, V = " +
-                    format_number(m.airspeed_fps) + " ft/s; outputs delta_nz [g], q [rad/s]";
+                    format_number(m.airspeed_fps) + " ft/s; outputs delta_nz [g], pitch_rate [rad/s]";
   } else if (s.model == "state-space") {
     ContinuousStateSpace& sys = m.system;
     sys.n_states = static_cast<int>(s.states);

@@ -56,7 +56,7 @@ ContinuousStateSpace plunge_pitch_gust_model(const RigidAircraft& a, double V, d
          0.0, 1.0, 0.0, 0.0};
   s.D = {0.0, 0.0};
   s.input_names = {"w"};
-  s.output_names = {"delta_nz", "q"};
+  s.output_names = {"delta_nz", "pitch_rate"};
   s.output_units = {"g", "rad/s"};
   s.validate();
   return s;

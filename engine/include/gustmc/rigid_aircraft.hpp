@@ -30,7 +30,7 @@ double isa_density_slug_ft3(double altitude_ft);
 /// States (alpha [rad], q [rad/s], z1, z2 [rad]: the two Kussner lag states of the gust angle);
 /// input the vertical gust w [ft/s], entering as the gust angle of attack alpha_g = w / V (Beal's
 /// W_A = W + w: a positive w raises the angle of attack); outputs delta_nz [g] (incremental load
-/// factor, lift up positive) and q [rad/s]. Evaluated at true airspeed V [ft/s], density rho
+/// factor, lift up positive) and pitch_rate [rad/s] (the airplane's q). Evaluated at true airspeed V [ft/s], density rho
 /// [slug/ft^3].
 ContinuousStateSpace plunge_pitch_gust_model(const RigidAircraft& a, double airspeed_fps,
                                              double density_slug_ft3);

@@ -1,0 +1,90 @@
+// In-situ reduction against generation alone: the same ensemble (von Karman u v w p q r, the
+// default job's point, plus the example 747's response) generated into memory only, and run with
+// output.store = statistics (every statistic of /analysis computed on the generating threads, the
+// file a few MB). items_per_second = gust samples (realization x sample x component); the ratio
+// of the two in one run is the cost of the analysis. Also the analysis alone over blocks already
+// in memory (what `gustmc analyze` does after reading).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "bench_support.hpp"
+#include "gustmc/analysis_output.hpp"
+#include "gustmc/ensemble.hpp"
+#include "gustmc/ensemble_analysis.hpp"
+#include "gustmc/ensemble_config.hpp"
+#include "gustmc/run_config.hpp"
+
+using namespace gustmc;
+
+namespace {
+
+RunConfig config(const std::string& method, bool loads) {
+  RunSettings s;
+  s.set("generator.method", method);
+  if (method.rfind("dryden-", 0) == 0) {  // the Dryden filters; q, r by the MIL-F-8785C filters
+    s.set("turbulence.model", std::string("dryden"));
+    s.set("generator.rate_method", std::string("filter"));
+  }
+  s.set("run.realizations", std::int64_t{128});
+  s.set("run.length_ft", 100000.0);  // 25,000 samples
+  s.set("loads.model", std::string(loads ? "example-747" : "none"));
+  s.set("output.store", std::string("statistics"));
+  s.set("output.fsync", false);
+  s.set("output.path", (std::filesystem::temp_directory_path() /
+                        ("gustmc_bench_analysis_" + std::to_string(getpid()) + ".h5"))
+                           .string());
+  RunConfig c = resolve_run_config(s);
+  c.output.force = true;
+  return c;
+}
+
+double samples(const RunConfig& c) {
+  return double(c.realizations) * double(c.samples) * double(c.components.size());
+}
+
+void generate_only(benchmark::State& st, const std::string& method) {
+  const RunConfig c = config(method, false);
+  const auto gen = make_generator(c);
+  const std::int64_t block = auto_block_realizations(*gen, 1, 0);
+  EnsembleBuffer buf(*gen, block);
+  for (auto _ : st)
+    for (std::int64_t r0 = 0; r0 < c.realizations; r0 += block)
+      generate_parallel(*gen, c.seed, std::uint64_t(r0), std::min(block, c.realizations - r0), buf.view());
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
+void in_situ(benchmark::State& st, const std::string& method, bool loads) {
+  const RunConfig c = config(method, loads);
+  const auto gen = make_generator(c);
+  for (auto _ : st) run_with_analysis(c, *gen);
+  std::filesystem::remove(c.output.path);
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
+void analysis_only(benchmark::State& st, bool loads) {
+  const RunConfig c = config("sos-rotation", loads);
+  const auto gen = make_generator(c);
+  EnsembleBuffer buf(*gen, c.realizations);
+  generate_parallel(*gen, c.seed, 0, c.realizations, buf.view());
+  for (auto _ : st) {
+    EnsembleAnalysis a(c, gen->components(), gen->attributes(), make_loads_model(c));
+    a.write_block(0, c.realizations, buf.view());
+    benchmark::DoNotOptimize(a.results());
+  }
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(generate_only, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ, sos_rotation_loads, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_only, gusts, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_only, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();
