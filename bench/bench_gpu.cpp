@@ -55,8 +55,9 @@ TurbulenceParameters turbulence(Model m) {
 
 /// The paper's SoS case (von Karman u, L = 2500 ft, f = 0.01: K = 99) as a CUDA generator.
 std::unique_ptr<CudaGenerator> sos_gpu(const std::string& kernel, const std::string& precision,
-                                       std::int64_t n, std::int64_t chunk) {
+                                       std::int64_t n, std::int64_t chunk, int anchor = 0) {
   SosEnsembleConfig c;
+  c.anchor_interval = anchor;
   c.turbulence = turbulence(Model::von_karman);
   c.components = {Component::u};
   c.n_samples = n;
@@ -67,9 +68,9 @@ std::unique_ptr<CudaGenerator> sos_gpu(const std::string& kernel, const std::str
   return make_cuda_generator(std::make_shared<SosEnsemble>(c), o);
 }
 
-void sos_kernel(benchmark::State& state, std::string kernel, std::string precision) {
+void sos_kernel(benchmark::State& state, std::string kernel, std::string precision, int anchor = 0) {
   if (skip_without_device(state)) return;
-  auto g = sos_gpu(kernel, precision, samples, realizations);
+  auto g = sos_gpu(kernel, precision, samples, realizations, anchor);
   const auto* s = dynamic_cast<const SosEnsemble*>(&g->cpu());
   const int K = s->plans().front().terms();
   g->generate_device_only(1, 0, realizations);  // warm-up (module load, first-touch)
@@ -164,6 +165,12 @@ void register_all() {
   for (const char* k : {"rotation", "reinsch", "exact-libm", "exact-simd"})
     benchmark::RegisterBenchmark(("sos/" + std::string(k) + "/float" + shape).c_str(),
                                  [k](benchmark::State& s) { sos_kernel(s, k, "float"); })
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+  // Occupancy probe: the shared-memory tile is M rows (reinsch's default M = 256 leaves ~7 warps per
+  // SM); M = 64 / 128 anchor 4x / 2x as often (more accurate, other bits) for 4x / 2x the warps.
+  for (int m : {64, 128})
+    benchmark::RegisterBenchmark(("sos/reinsch/float" + shape + "/M:" + std::to_string(m)).c_str(),
+                                 [m](benchmark::State& s) { sos_kernel(s, "reinsch", "float", m); })
         ->Unit(benchmark::kMillisecond)->UseRealTime();
   for (const char* k : {"rotation", "reinsch"})
     benchmark::RegisterBenchmark(("sos/" + std::string(k) + "/double" + shape).c_str(),
