@@ -90,7 +90,10 @@ else
   grep -E "FAILED|Failure|Which is|Skipped" "$OUTDIR/test_gpu_backend.log" | head -20 | sed 's/^/    /' >> "$REPORT" || true
   status=1
 fi
-grep -E "^\[  SKIPPED \]" "$OUTDIR/test_gpu_backend.log" | head -3 | sed 's/^/- /' >> "$REPORT" || true
+if grep -q "^\[  SKIPPED \]" "$OUTDIR/test_gpu_backend.log"; then
+  echo "- **gpu tests skipped although a GPU is listed**: $(grep -m1 -A1 'Skipped' "$OUTDIR/test_gpu_backend.log" | tail -1)" >> "$REPORT"
+  status=1
+fi
 
 # ---- 4. benchmarks -----------------------------------------------------------------------------------
 log "bench_gpu"
@@ -119,10 +122,12 @@ for b in cpu["benchmarks"]:
     cpu_rate[k] = b.get("items_per_second", 0.0)
 print("| item | rate | unit | frac. FP32 FMA peak | GPU / 1 CPU core | GPU / %d cores (linear estimate) |" % ncpu)
 print("|---|---:|---|---:|---:|---:|")
+errors = 0
 for b in gpu["benchmarks"]:
     name = b["name"].replace("/real_time", "")
     if "error_occurred" in b and b["error_occurred"]:
         print("| %s | error: %s | | | | |" % (name, b.get("error_message", "")))
+        errors += 1
         continue
     r = b.get("items_per_second", 0.0)
     unit = {"sos": "term-samples/s", "noise": "values/s", "dryden": "samples/s",
@@ -141,8 +146,9 @@ print("Targets (issue 7): fastest incremental kernel >= 50 % of the FP32 FMA pea
       "on an H100), exact with the hardware sine >= 2.5e12, Philox normals >= 3e11 per second.")
 ctx = gpu.get("context", {})
 print()
-print("bench_gpu context: %s, %s CPUs, library build %s" % (ctx.get("host_name", "?"), ctx.get("num_cpus", "?"),
-                                                            ctx.get("library_build_type", "?")))
+print("bench_gpu context: %s, %s CPUs (Google Benchmark library build: %s)" % (
+    ctx.get("host_name", "?"), ctx.get("num_cpus", "?"), ctx.get("library_build_type", "?")))
+sys.exit(1 if errors else 0)
 PY
 else
   echo "python3 not found: raw figures in bench_gpu.json / bench_sos_cpu.json" >> "$REPORT"
