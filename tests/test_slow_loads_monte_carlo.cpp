@@ -167,3 +167,51 @@ TEST(LoadsMonteCarlo, GustExceedanceMatchesTheSampledGaussianRate) {
   }
   EXPECT_GE(wrong_fails, 3) << "a 5 % error in sigma must fail at the upper levels";
 }
+
+// The Welch PSD of exact Dryden w and of the 747's response against its expectation for the
+// spectrum of the sampled sequence (aliased gust spectrum; |H_d|^2 of the discretized model; seen
+// through the Hann window), every bin 1 ... N/2 - 1 inside its chi-square band at a family-wise
+// 1e-4 (Sidak over the bins); a 20 % error in L_w puts bins outside.
+TEST(LoadsMonteCarlo, WelchPsdInsideChiSquareBands) {
+  const Study& s = study();
+  for (const char* name : {"w", "delta_nz"}) {
+    const ChannelResult& c = s.channel(name);
+    const double alpha = stats::sidak_alpha(1e-4, c.omega.size() - 1);
+    std::size_t outside = 0;
+    for (std::size_t k = 1; k + 1 < c.omega.size(); ++k) {
+      const auto [lo, hi] = stats::chi_square_ratio_band(c.psd_dof[k], alpha);
+      const double ratio = c.psd_hat[k] / c.psd_expected[k];
+      outside += ratio < lo || ratio > hi;
+    }
+    EXPECT_EQ(outside, 0u) << name;
+  }
+  // The same check against the Welch expectation for L_w 20 % too long (computed here the way
+  // the analysis does: E|X_k|^2 = sum_m c_w[m] R(m Dx) cos(2 pi k m / N), Hann window).
+  const ChannelResult& w = s.channel("w");
+  const TurbulenceParameters& p = s.cfg.parameters;
+  const ComponentSpectrum wrong(SpectrumShape::dryden_lateral, p.sigma_w_fps, 1.2 * p.L_w_ft);
+  const std::size_t N = 2 * (w.omega.size() - 1);
+  std::vector<double> win(N), cw(N, 0.0);
+  double wpow = 0;
+  for (std::size_t j = 0; j < N; ++j) {
+    win[j] = 0.5 * (1 - std::cos(2 * 3.141592653589793 * double(j) / double(N)));
+    wpow += win[j] * win[j];
+  }
+  for (std::size_t m = 0; m < N; ++m)
+    for (std::size_t j = 0; j + m < N; ++j) cw[m] += win[j] * win[j + m];
+  const double alpha = stats::sidak_alpha(1e-4, w.omega.size() - 2);
+  std::size_t outside = 0;
+  for (std::size_t k = 1; k + 1 < w.omega.size(); ++k) {
+    double e = cw[0] * wrong.autocorrelation(0.0);
+    for (std::size_t m = 1; m < N; ++m)
+      e += 2 * cw[m] * wrong.autocorrelation(double(m) * s.cfg.dx_ft) *
+           std::cos(2 * 3.141592653589793 * double(k * m % N) / double(N));
+    e *= 2 * s.cfg.dx_ft / (2 * 3.141592653589793 * wpow);
+    // the aliased part is the same for both L (it is < 1 % below Nyquist/4): compare there
+    if (k > N / 8) break;
+    const auto [lo, hi] = stats::chi_square_ratio_band(w.psd_dof[k], alpha);
+    const double ratio = w.psd_hat[k] / e;
+    outside += ratio < lo || ratio > hi;
+  }
+  EXPECT_GT(outside, 10u);
+}

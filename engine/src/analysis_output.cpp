@@ -60,6 +60,7 @@ void write_channel(hid_t group, const ChannelResult& c) {
   vec("omega_rad_per_ft", c.omega);
   vec("psd_hat", c.psd_hat);
   vec("psd_target", c.psd_target);
+  vec("psd_expected", c.psd_expected);
   vec("psd_dof", c.psd_dof);
   vec("lag_ft", c.lag_ft);
   vec("acov_hat", c.acov_hat);

@@ -394,12 +394,41 @@ AnalysisResults EnsembleAnalysis::results() const {
       // SoS record is K lines, the same in every segment: its bins are sums of a few lines
       // (Poisson-like counts of lines per bin with randomized frequencies), so no band is tested.
       const bool lines = is_sos(config_.generator.method);
+      // The expectation of the Welch estimate itself (Phi_s seen through the Hann window), from
+      // the autocovariance: E|X_k|^2 = sum_{|m| < N} c_w[m] R(m Dx) cos(2 pi k m / N), c_w the
+      // window's autocorrelation; it differs from Phi_s where Phi_s changes within a few bins.
+      const std::size_t N = s.psd().segment_length();
+      const bool expect = m.autocorrelation && !lines;
+      std::vector<double> cw, Rm;
+      double wpow = 0;
+      if (expect) {
+        std::vector<double> w(N);
+        for (std::size_t j = 0; j < N; ++j) {
+          w[j] = 0.5 * (1.0 - std::cos(2.0 * kPi * double(j) / double(N)));
+          wpow += w[j] * w[j];
+        }
+        cw.assign(N, 0.0);
+        Rm.resize(N);
+        for (std::size_t mm = 0; mm < N; ++mm) {
+          for (std::size_t j = 0; j + mm < N; ++j) cw[mm] += w[j] * w[j + mm];
+          Rm[mm] = m.autocorrelation(double(mm) * dx);
+        }
+      }
       for (std::size_t k = 0; k < r.omega.size(); ++k) {
         r.psd_dof.push_back(s.psd().dof(k));
         r.psd_target.push_back(m.psd ? m.psd(r.omega[k]) : NAN);
-        if (k == 0 || !m.psd) continue;
+        double e = NAN;
+        if (expect) {
+          double sum = cw[0] * Rm[0];
+          for (std::size_t mm = 1; mm < N; ++mm)
+            sum += 2.0 * cw[mm] * Rm[mm] * std::cos(2.0 * kPi * double(k * mm % N) / double(N));
+          const bool edge = k == 0 || k + 1 == r.omega.size();
+          e = (edge ? 1.0 : 2.0) * dx / (2.0 * kPi * wpow) * sum;
+        }
+        r.psd_expected.push_back(e);
+        if (k == 0 || k + 1 == r.omega.size() || !expect) continue;
         boost::math::chi_squared chi(r.psd_dof.back());
-        const double ratio = r.psd_hat[k] / r.psd_target[k];
+        const double ratio = r.psd_hat[k] / e;
         ++tested;
         inside += ratio >= boost::math::quantile(chi, 0.005) / r.psd_dof.back() &&
                   ratio <= boost::math::quantile(chi, 0.995) / r.psd_dof.back();

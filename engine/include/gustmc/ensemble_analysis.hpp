@@ -56,8 +56,10 @@ struct ChannelResult {
   double sigma_hat = 0, mean_hat = 0, skewness = 0, kurtosis = 0;
   double sigma_ci_lo = 0, sigma_ci_hi = 0;  ///< 95 %, from the spread of per-realization sigma
   std::vector<double> realization_sigma;
-  std::vector<double> omega, psd_hat, psd_target, psd_dof;
-  double psd_bins_inside_99 = 0;  ///< fraction of bins 1 ... inside the 99 % chi-square band
+  /// psd_target: the spectrum of the sampled sequence; psd_expected: the expectation of the
+  /// Welch estimate (psd_target seen through the Hann window), the centre of its chi-square band.
+  std::vector<double> omega, psd_hat, psd_target, psd_expected, psd_dof;
+  double psd_bins_inside_99 = 0;  ///< bins 1 ... N/2-1 inside the 99 % chi-square band of psd_expected
   std::vector<double> lag_ft, acov_hat, acov_target;
   std::vector<double> levels;     ///< y [unit]
   std::vector<std::int64_t> up, down;
