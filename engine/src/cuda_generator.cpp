@@ -210,9 +210,12 @@ struct CudaGenerator::Impl {
         float* dst = (*out)[comps[j]];
         if (dst == nullptr) continue;
         const float* src = s.staging[j].get();
+        const std::int64_t ld = out->ld, c0 = s.c0, w = s.width;
+        // host memory bandwidth bound: all threads when called outside a parallel region (nested
+        // inside generate_parallel's threads this runs on the calling thread only)
+#pragma omp parallel for schedule(static) if (n * w >= (std::int64_t(1) << 20))
         for (std::int64_t i = 0; i < n; ++i)
-          std::memcpy(dst + i * out->ld + s.c0, src + i * s.width,
-                      static_cast<std::size_t>(s.width) * sizeof(float));
+          std::memcpy(dst + i * ld + c0, src + i * w, static_cast<std::size_t>(w) * sizeof(float));
       }
     } else {
       const std::int64_t valid = std::min(s.width, count - s.c0);
