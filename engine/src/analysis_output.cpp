@@ -79,7 +79,11 @@ void write_channel(hid_t group, const ChannelResult& c) {
   vec("p_exceed_hat", c.p_exceed_hat);
   vec("p_exceed_pred", c.p_exceed_pred);
   vec("p_exceed_flight", c.p_exceed_flight);
-  if (!c.sos_rate_error.empty()) vec("sos_rate_error", c.sos_rate_error);
+  if (!c.sos_rate_error.empty()) {
+    vec("sos_rate_error", c.sos_rate_error);
+    vec("rate_sos_per_ft", c.rate_sos_per_ft);
+    put(group, "sos_derivative_ratio", c.sos_derivative_ratio);
+  }
   vec("record_max", c.record_max);
   vec("record_min", c.record_min);
 }

@@ -5,6 +5,7 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/special_functions/bessel.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 #include <boost/math/special_functions/owens_t.hpp>
 #include <cmath>
@@ -72,6 +73,37 @@ double sampled_upcrossing_probability(double y, double sigma, double rho) {
 
 bool is_sos(const std::string& method) { return method.rfind("sos-", 0) == 0; }
 
+/// Density at y of A sum_k sin(theta_k), K independent uniform phases: (1/pi) int_0^inf cos(s y)
+/// J0(A s)^K ds (the characteristic function of one term is J0(A s)).
+double sos_density(double y, double A, int K) {
+  using boost::math::quadrature::gauss_kronrod;
+  auto f = [&](double x) { return std::cos(x / A * y) * std::pow(boost::math::cyl_bessel_j(0, x), K); };
+  double sum = 0;
+  for (double x = 0; x < 200.0; x += 1.0) sum += gauss_kronrod<double, 31>::integrate(f, x, x + 1.0, 5, 1e-12);
+  return sum / (A * kPi);
+}
+
+/// E|Y'| for Y' = A sum_k Omega_k cos(theta_k): (2/pi) int_0^inf (1 - prod_k J0(A Omega_k t)) / t^2
+/// dt, t in units of 1/sigma' (sigma'^2 = sum A^2 Omega_k^2 / 2), the tail beyond T as 1/T.
+double sos_abs_derivative(double A, const std::vector<double>& omega) {
+  using boost::math::quadrature::gauss_kronrod;
+  double m2 = 0;
+  for (double w : omega) m2 += 0.5 * A * A * w * w;
+  const double sd = std::sqrt(m2);
+  auto f = [&](double u) {
+    if (u == 0) return 0.5;  // (1 - prod) / t^2 -> m2 / 2, in units of sd^2
+    const double t = u / sd;
+    double prod = 1;
+    for (double w : omega) prod *= boost::math::cyl_bessel_j(0, A * w * t);
+    return (1.0 - prod) / (u * u);
+  };
+  constexpr double T = 400.0;
+  double sum = 0;
+  for (double u = 0; u < T; u += (u < 20 ? 0.5 : 10.0))
+    sum += gauss_kronrod<double, 31>::integrate(f, u, u + (u < 20 ? 0.5 : 10.0), 5, 1e-10);
+  return 2.0 / kPi * (sum + 1.0 / T) * sd;
+}
+
 }  // namespace
 
 double ChannelModel::n0_rice_per_ft() const {
@@ -114,6 +146,7 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
       const std::vector<double> hi = attribute_vector(gen, m.name + ".omega_hi");
       if (!hi.empty() && std::isfinite(hi.back())) m.band_rad_per_ft = std::min(hi.back(), nyquist);
       const std::vector<double> centroid = attribute_vector(gen, m.name + ".omega_centroid");
+      m.sos_omega = centroid;
       if (config.generator.frequency_mode == "fixed" && !centroid.empty()) {
         // The process a fixed-frequency SoS makes: K lines of power A^2/2 (Beal Eq. 11).
         const double half_a2 = 0.5 * m.sos_amplitude * m.sos_amplitude;
@@ -143,6 +176,14 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
     }
     m.m0_band = integrate_band([&](double w) { return s.psd(w); }, band);
     m.m2_band = integrate_band([&](double w) { return w * w * s.psd(w); }, band);
+    if (is_sos(method) && config.generator.frequency_mode == "fixed" && !m.sos_omega.empty()) {
+      // K lines of power A^2/2: m0 = K A^2/2, m2 = sum A^2/2 Omega_k^2 (not the integral of Phi)
+      m.m0_band = m.m2_band = 0;
+      for (double w : m.sos_omega) {
+        m.m0_band += 0.5 * m.sos_amplitude * m.sos_amplitude;
+        m.m2_band += 0.5 * m.sos_amplitude * m.sos_amplitude * w * w;
+      }
+    }
     if (m.autocorrelation && (is_sos(method) ? config.generator.frequency_mode == "fixed" : true))
       m.rho1 = m.autocorrelation(dx) / m.autocorrelation(0.0);
     else
@@ -476,29 +517,39 @@ AnalysisResults EnsembleAnalysis::results() const {
       r.p_exceed_hat.push_back(n_rec > 0 ? double(exceeded) / n_rec : NAN);
       r.p_exceed_pred.push_back(1.0 - std::exp(-p_int / dx * record_ft));
       r.p_exceed_flight.push_back(1.0 - std::exp(-p_int / dx * res.flight_length_ft));
-      if (m.sos_terms > 0) {
-        // Edgeworth: a K-term SoS has kurtosis 3 - 3/(2K), so its density at h = y/sigma is
-        // phi(h) [1 + (kappa - 3)/24 He4(h)], He4 = h^4 - 6 h^2 + 3; crossing rates scale with it.
-        const double h = y / sig, K = m.sos_terms;
-        r.sos_rate_error.push_back(-3.0 / (2.0 * K) / 24.0 * (h * h * h * h - 6 * h * h + 3));
+      if (m.sos_terms > 0 && m.sos_amplitude > 0 && !m.sos_omega.empty()) {
+        if (k == 0) {
+          const double gauss = std::sqrt(m.m2_band) * std::sqrt(2.0 / kPi);
+          r.sos_derivative_ratio = sos_abs_derivative(m.sos_amplitude, m.sos_omega) / gauss;
+        }
+        const double h = y / sig;
+        const double p_sos = sos_density(y, m.sos_amplitude, m.sos_terms);
+        const double p_gauss = std::exp(-0.5 * h * h) / (std::sqrt(2.0 * kPi) * sig);
+        const double ratio = p_sos / p_gauss * r.sos_derivative_ratio;
+        r.rate_sos_per_ft.push_back(r.rate_discrete_per_ft.back() * ratio);
+        r.sos_rate_error.push_back(ratio - 1.0);
       }
     }
-    if (m.sos_terms > 0) {
+    if (!r.sos_rate_error.empty()) {
       const double bound = m.sos_amplitude * m.sos_terms;
-      double first_bad = NAN;
-      for (std::size_t k = 0; k < r.levels.size(); ++k)
+      double first_bad = NAN, worst = 0;
+      for (std::size_t k = 0; k < r.levels.size(); ++k) {
+        if (std::isfinite(first_bad)) break;
         if (std::fabs(r.sos_rate_error[k]) > 0.1 || r.levels[k] >= bound) {
           first_bad = r.levels[k] / sig;
-          break;
+          worst = r.sos_rate_error[k];
         }
+      }
       if (std::isfinite(first_bad)) {
-        char buf[400];
+        char buf[500];
         std::snprintf(buf, sizeof buf,
-                      "%s: levels >= %.3g sigma lie where a %d-term SoS is not Gaussian (kurtosis "
-                      "3 - 3/(2K) = %.5f, crossing rates off by > 10 %% by Edgeworth; no value can "
-                      "exceed A K = %.3g sigma): use more terms (generator.terms) or a filter "
-                      "method (dryden-exact) for these levels",
-                      m.name.c_str(), first_bad, m.sos_terms, 3.0 - 1.5 / m.sos_terms, bound / sig);
+                      "%s: from %.3g sigma up, Gaussian crossing rates are off by more than 10 %% "
+                      "for a %d-term SoS (%+.0f %% at %.3g sigma: marginal kurtosis 3 - 3/(2K) = "
+                      "%.4f, derivative E|y'| = %.3f x Gaussian; no value exceeds A K = %.3g "
+                      "sigma): use more terms (generator.terms) or a filter method (dryden-exact) "
+                      "for these levels",
+                      m.name.c_str(), first_bad, m.sos_terms, 100 * worst, first_bad,
+                      3.0 - 1.5 / m.sos_terms, r.sos_derivative_ratio, bound / sig);
         r.warnings.push_back(buf);
       }
     }

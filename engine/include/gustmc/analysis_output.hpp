@@ -12,17 +12,17 @@
 //     attrs:    unit, sigma_hat, sigma_ci_lo, sigma_ci_hi (95 %), sigma_generated, sigma_spec,
 //               mean_hat, skewness, kurtosis, band_rad_per_ft, n0_rice_per_ft, n0_rice_per_s,
 //               rho1, skip_samples, psd_bins_inside_99, [sos_terms, sos_amplitude,
-//               sos_tail_bound, sos_kurtosis], warnings; loads outputs also psd_* and mc_* (the
-//               PSD method beside Monte Carlo, with *_lo/*_hi 95 % bounds)
+//               sos_tail_bound, sos_kurtosis, sos_derivative_ratio], warnings; loads outputs also
+//               psd_* and mc_* (the PSD method beside Monte Carlo, with *_lo/*_hi 95 % bounds)
 //     datasets: realization_sigma [R]; omega_rad_per_ft, psd_hat, psd_target, psd_dof [bins];
 //               lag_ft, acov_hat, acov_target [lags]; level, up, down, rate_up_per_ft,
 //               rate_down_per_ft, rate_ci_lo_per_ft, rate_ci_hi_per_ft (95 %, from the
 //               between-record variance of the counts), up_count_se, rate_rice_per_ft,
 //               rate_discrete_per_ft, p_exceed_hat, p_exceed_pred, p_exceed_flight,
-//               [sos_rate_error] [levels]; record_max, record_min [R]
+//               [sos_rate_error, rate_sos_per_ft] [levels]; record_max, record_min [R]
 #pragma once
-#include <cstdint>
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>

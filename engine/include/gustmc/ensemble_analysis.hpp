@@ -47,6 +47,7 @@ struct ChannelModel {
   double rho1 = 0;             ///< correlation of neighbouring samples of the generated process
   int sos_terms = 0;           ///< K (0: not a sum of sinusoids)
   double sos_amplitude = 0;    ///< A of each term
+  std::vector<double> sos_omega;  ///< the term frequencies (segment centroids) [rad/ft]
   std::int64_t skip_samples = 0;
   double n0_rice_per_ft() const;  ///< (1/2 pi) sqrt(m2_band / m0_band)
 };
@@ -68,7 +69,12 @@ struct ChannelResult {
   std::vector<double> rate_up_per_ft, rate_down_per_ft, rate_ci_lo_per_ft, rate_ci_hi_per_ft;
   std::vector<double> up_count_se, down_count_se;  ///< standard errors of the total counts
   std::vector<double> rate_rice_per_ft, rate_discrete_per_ft;
-  std::vector<double> sos_rate_error;  ///< Edgeworth relative error of Gaussian rates for a K-term SoS
+  /// For a K-term SoS: its own crossing rate, N(y) = p(y) E|y'| / 2 with the density p of a sum
+  /// of K random-phase sines and E|y'| of its derivative (both from the characteristic function
+  /// prod_k J0(A Omega_k t); y and y' taken as independent), scaled to the sampled record like
+  /// rate_discrete; and the relative error of the Gaussian prediction, rate_sos / rate_discrete - 1.
+  std::vector<double> rate_sos_per_ft, sos_rate_error;
+  double sos_derivative_ratio = NAN;  ///< E|y'| of the SoS / E|y'| of a Gaussian of the same m2
   std::vector<double> record_max, record_min;
   std::vector<double> p_exceed_hat, p_exceed_pred;  ///< P(max over a record >= y)
   std::vector<double> p_exceed_flight;              ///< predicted for analysis.flight_length_ft
