@@ -73,11 +73,17 @@ double sampled_upcrossing_probability(double y, double sigma, double rho) {
 
 bool is_sos(const std::string& method) { return method.rfind("sos-", 0) == 0; }
 
+// J0 in double (Boost's default promotes to long double, whose large-argument sin/cos dominate).
+double bessel_j0(double x) {
+  using namespace boost::math::policies;
+  return boost::math::cyl_bessel_j(0, x, policy<promote_double<false>>());
+}
+
 /// Density at y of A sum_k sin(theta_k), K independent uniform phases: (1/pi) int_0^inf cos(s y)
 /// J0(A s)^K ds (the characteristic function of one term is J0(A s)).
 double sos_density(double y, double A, int K) {
   using boost::math::quadrature::gauss_kronrod;
-  auto f = [&](double x) { return std::cos(x / A * y) * std::pow(boost::math::cyl_bessel_j(0, x), K); };
+  auto f = [&](double x) { return std::cos(x / A * y) * std::pow(bessel_j0(x), K); };
   double sum = 0;
   for (double x = 0; x < 200.0; x += 1.0) sum += gauss_kronrod<double, 31>::integrate(f, x, x + 1.0, 5, 1e-12);
   return sum / (A * kPi);
@@ -94,7 +100,7 @@ double sos_abs_derivative(double A, const std::vector<double>& omega) {
     if (u == 0) return 0.5;  // (1 - prod) / t^2 -> m2 / 2, in units of sd^2
     const double t = u / sd;
     double prod = 1;
-    for (double w : omega) prod *= boost::math::cyl_bessel_j(0, A * w * t);
+    for (double w : omega) prod *= bessel_j0(A * w * t);
     return (1.0 - prod) / (u * u);
   };
   constexpr double T = 400.0;
@@ -257,10 +263,20 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
         return (*table)[std::size_t(k)] + (u - k) * ((*table)[std::size_t(k + 1)] - (*table)[std::size_t(k)]);
       };
       m.autocorrelation = [table, h](double xi) {
-        double sum = 0;
+        // cos(k h xi) by the Chebyshev recurrence c_{k+1} = 2 cos(h xi) c_k - c_{k-1} (re-seeded
+        // every 1024 steps against drift): one multiply-add per node instead of a cos.
+        const double c1 = std::cos(h * xi);
+        double sum = 0, c_prev = 0, c = 1;
         for (int k = 0; k <= N; ++k) {
+          if (k % 1024 == 0) {
+            c = std::cos(h * k * xi);
+            c_prev = std::cos(h * (k - 1) * xi);
+          }
           const double wgt = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-          sum += wgt * (*table)[std::size_t(k)] * std::cos(h * k * xi);
+          sum += wgt * (*table)[std::size_t(k)] * c;
+          const double next = 2.0 * c1 * c - c_prev;
+          c_prev = c;
+          c = next;
         }
         return sum * h / 3.0;
       };
