@@ -283,6 +283,50 @@ TEST(RunEnsemble, MomentsAreTheOrderedSumsWhateverThreadsAndBlocks) {
   }
 }
 
+/// Takes the engine's row copies (row_destination) for realizations below `wanted`.
+struct RowSink final : BlockSink {
+  RowSink(std::int64_t rows, std::int64_t samples, std::vector<Component> comps, std::int64_t wanted)
+      : samples(samples), comps(std::move(comps)), wanted(wanted),
+        data(this->comps.size() * rows * samples, -99.0f) {}
+  float* row_destination(std::int64_t row, std::int64_t, std::int64_t r, Component c) override {
+    const auto it = std::find(comps.begin(), comps.end(), c);
+    if (it == comps.end() || row + r >= wanted) return nullptr;
+    return data.data() + ((it - comps.begin()) * wanted + row + r) * samples;
+  }
+  void write_block(std::int64_t, std::int64_t, const BatchView<float>&) override {}
+  std::int64_t samples;
+  std::vector<Component> comps;
+  std::int64_t wanted;
+  std::vector<float> data;
+};
+
+TEST(RunEnsemble, RowDestinationsGetTheRowsAndTheFusedMomentsKeepTheirBits) {
+  // 41 samples: two 16 x 16 tiles and a tail; 77 realizations: a partial last granule; rows
+  // wanted for the first 70 only (the others are not copied anywhere).
+  const std::int64_t R = 77, N = 41, wanted = 70;
+  const PatternEnsemble g(kComps, N, 5.0, 16);
+  for (std::int64_t block : {16, 20, 77})
+    for (int threads : {1, 2}) {
+      RowSink rows(R, N, kComps, wanted);
+      CaptureSink plain(R, N, kComps);
+      EnsembleRunOptions o;
+      o.seed = 9;
+      o.first_realization = 5;
+      o.realizations = R;
+      o.block_realizations = block;
+      o.threads = threads;
+      const EnsembleRunStats a = run_ensemble(g, o, rows), b = run_ensemble(g, o, plain);
+      for (std::size_t c = 0; c < kComps.size(); ++c) {
+        EXPECT_EQ(a.moments[c].sum, b.moments[c].sum) << block << " " << threads;
+        EXPECT_EQ(a.moments[c].sum_squares, b.moments[c].sum_squares) << block << " " << threads;
+        for (std::int64_t r = 0; r < wanted; ++r)
+          for (std::int64_t n = 0; n < N; ++n)
+            ASSERT_EQ(rows.data[(c * wanted + r) * N + n], pattern_value(9, kComps[c], 5 + r, n))
+                << block << " " << threads << " r " << r;
+      }
+    }
+}
+
 TEST(AutoBlock, WholeChunksAndEnoughWorkPerThread) {
   const PatternEnsemble g(kComps, 25000, 4.0, 16);
   const std::int64_t b = auto_block_realizations(g, 32, 2);

@@ -15,6 +15,9 @@
 #include <time.h>
 #if defined(__x86_64__)
 #include <immintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 #include "gustmc/error.hpp"
@@ -78,6 +81,138 @@ bool have_avx512f() {
 }
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GUSTMC_TRANSPOSE_AVX512 1
+/// 16 realizations x 16 samples in registers: samples [n, n + 16) of realizations r0 .. r0 + 15
+/// to dst[j] + n. maskz forms: the plain ones pass an undefined vector that GCC 12 warns about.
+__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
+                                                             std::int64_t N, float* const* dst) {
+  const __mmask16 all = 0xFFFF;
+  std::int64_t n = 0;
+  for (; n + 16 <= N; n += 16) {
+    __m512 t[16], u[16];
+    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
+    for (int i = 0; i < 8; ++i) {
+      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
+      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+    }
+    for (int i = 0; i < 4; ++i) {
+      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
+      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
+      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
+      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
+      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
+      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
+      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
+    }
+    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
+  }
+  for (; n < N; ++n)
+    for (int j = 0; j < 16; ++j) dst[j][n] = src[n * ld + j];
+}
+
+#endif
+
+/// [sample][ld] -> [realization][sample] for realizations [r0, r0 + rows) of `src` (rows <= 16),
+/// row i going to dst[i][0 .. N). 4 x 4 SSE2 transposes: each source line (16 realizations, one
+/// cache line) is read once and every destination row is written sequentially.
+void copy_rows_portable(const float* src, std::int64_t ld, std::int64_t N, std::int64_t r0,
+                        std::int64_t rows, float* const* dst) {
+  std::int64_t n = 0;
+#if defined(__SSE2__)
+  const std::int64_t quads = rows / 4 * 4;
+  if (quads > 0)
+    for (; n + 4 <= N; n += 4) {
+      const float* s0 = src + n * ld + r0;
+      for (std::int64_t i = 0; i < quads; i += 4) {
+        __m128 a0 = _mm_loadu_ps(s0 + i), a1 = _mm_loadu_ps(s0 + ld + i);
+        __m128 a2 = _mm_loadu_ps(s0 + 2 * ld + i), a3 = _mm_loadu_ps(s0 + 3 * ld + i);
+        _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
+        _mm_storeu_ps(dst[i] + n, a0);
+        _mm_storeu_ps(dst[i + 1] + n, a1);
+        _mm_storeu_ps(dst[i + 2] + n, a2);
+        _mm_storeu_ps(dst[i + 3] + n, a3);
+      }
+      for (std::int64_t i = quads; i < rows; ++i)
+        for (std::int64_t k = 0; k < 4; ++k) dst[i][n + k] = s0[k * ld + i];
+    }
+#endif
+  for (; n < N; ++n)
+    for (std::int64_t i = 0; i < rows; ++i) dst[i][n] = src[n * ld + r0 + i];
+}
+
+
+#ifdef GUSTMC_MOMENTS_AVX512
+/// The fused pass over 16 realizations of one component: per 16 x 16 tile, the per-realization
+/// sums (in sample order, adds and multiplies separate: the bits of realization_moments) and the
+/// transposed copy to dst[j]. sum1/sum2 receive 16 values.
+__attribute__((target("avx512f"))) void moments_rows_avx512(const float* x, std::int64_t ld,
+                                                              std::int64_t N, float* const* dst,
+                                                              double* sum1, double* sum2) {
+  const __mmask16 all = 0xFFFF;
+  __m512d a0 = _mm512_setzero_pd(), a1 = _mm512_setzero_pd();
+  __m512d b0 = _mm512_setzero_pd(), b1 = _mm512_setzero_pd();
+#define GUSTMC_ACCUMULATE16(p)                                           \
+  do {                                                                    \
+    const __m512d lo = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p));     \
+    const __m512d hi = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps((p) + 8)); \
+    a0 = _mm512_add_pd(a0, lo);                                           \
+    a1 = _mm512_add_pd(a1, hi);                                           \
+    b0 = _mm512_add_pd(b0, _mm512_mul_pd(lo, lo));                        \
+    b1 = _mm512_add_pd(b1, _mm512_mul_pd(hi, hi));                        \
+  } while (false)
+  std::int64_t n = 0;
+  for (; n + 16 <= N; n += 16) {
+    __m512 t[16], u[16];
+    for (int i = 0; i < 16; ++i) {
+      t[i] = _mm512_loadu_ps(x + (n + i) * ld);
+      GUSTMC_ACCUMULATE16(x + (n + i) * ld);  // the line just loaded: L1
+    }
+    for (int i = 0; i < 8; ++i) {
+      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
+      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+    }
+    for (int i = 0; i < 4; ++i) {
+      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
+      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
+      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
+      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
+    }
+    for (int i = 0; i < 4; ++i) {
+      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
+      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
+      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
+      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
+    }
+    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
+  }
+  for (; n < N; ++n) {
+    GUSTMC_ACCUMULATE16(x + n * ld);
+    for (int j = 0; j < 16; ++j) dst[j][n] = x[n * ld + j];
+  }
+  _mm512_storeu_pd(sum1, a0);
+  _mm512_storeu_pd(sum1 + 8, a1);
+  _mm512_storeu_pd(sum2, b0);
+  _mm512_storeu_pd(sum2 + 8, b1);
+}
+#undef GUSTMC_ACCUMULATE16
+#endif
+
 /// sum1[r] = sum over n of x[n][r], sum2[r] = sum of x^2 (float64, in sample order) for
 /// r in [r0, r1) (a granule, just generated).
 void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples, std::int64_t r0,
@@ -103,7 +238,52 @@ void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples
   }
 }
 
+/// The moments of realizations [r0, r1) of component c and, for those the sink gives a
+/// destination, their rows, in one pass over the data where the CPU allows it.
+void moments_and_rows(BlockSink& sink, std::int64_t row, const BatchView<float>& view, Component c,
+                      std::int64_t r0, std::int64_t r1, double* sum1, double* sum2) {
+  const float* x = view[c];
+  const std::int64_t N = view.n_samples;
+  thread_local std::vector<float> scratch;  // rows nobody wants (padding, not stored)
+  for (std::int64_t q0 = r0; q0 < r1; q0 += 16) {
+    const std::int64_t q1 = std::min(r1, q0 + 16);
+    float* dst[16];
+    bool any = false;
+    for (std::int64_t j = 0; j < 16; ++j) {
+      dst[j] = q0 + j < q1 ? sink.row_destination(row, view.n_realizations, q0 + j, c) : nullptr;
+      any |= dst[j] != nullptr;
+    }
+    if (!any) {
+      realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
+      continue;
+    }
+#ifdef GUSTMC_MOMENTS_AVX512
+    if (have_avx512f() && q0 + 16 <= view.ld) {
+      if (scratch.size() < static_cast<std::size_t>(N)) scratch.resize(static_cast<std::size_t>(N));
+      for (float*& d : dst)
+        if (!d) d = scratch.data();
+      double m1[16], m2[16];
+      moments_rows_avx512(x + q0, view.ld, N, dst, m1, m2);
+      std::copy(m1, m1 + (q1 - q0), sum1 + q0);
+      std::copy(m2, m2 + (q1 - q0), sum2 + q0);
+      continue;
+    }
+#endif
+    realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
+    for (std::int64_t j = 0; j < q1 - q0; ++j)
+      if (dst[j]) copy_rows_portable(x, view.ld, N, q0 + j, 1, &dst[j]);
+  }
+}
+
 }  // namespace
+
+void copy_realizations_to_rows(const float* src, std::int64_t ld, std::int64_t n_samples,
+                               std::int64_t r0, std::int64_t rows, float* const* dst) {
+#ifdef GUSTMC_TRANSPOSE_AVX512
+  if (rows == 16 && have_avx512f()) return transpose16_avx512(src + r0, ld, n_samples, dst);
+#endif
+  copy_rows_portable(src, ld, n_samples, r0, rows, dst);
+}
 
 void EnsembleBuffer::Free::operator()(float* p) const noexcept { std::free(p); }
 
@@ -293,9 +473,9 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
           generator.generate(options.seed, first + static_cast<std::uint64_t>(r0), g, sub);
           const double t1 = thread_cpu_s();
           for (std::size_t c = 0; c < C; ++c)
-            realization_moments(view[stats.moments[c].component], view.ld, view.n_samples, r0, r1,
-                                s1.data() + c * static_cast<std::size_t>(block),
-                                s2.data() + c * static_cast<std::size_t>(block));
+            moments_and_rows(sink, row, view, stats.moments[c].component, r0, r1,
+                             s1.data() + c * static_cast<std::size_t>(block),
+                             s2.data() + c * static_cast<std::size_t>(block));
           const double t2 = thread_cpu_s();
           sink.prepare_rows(row, r0, r1, view);
           kernel_s += t1 - t0;

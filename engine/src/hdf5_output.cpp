@@ -15,12 +15,6 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#elif defined(__SSE2__)
-#include <emmintrin.h>
-#include <xmmintrin.h>
-#endif
 
 #include "gustmc/error.hpp"
 
@@ -177,84 +171,6 @@ int pwrite_all(int fd, const void* data, std::size_t bytes, std::uint64_t offset
   return 0;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GUSTMC_TRANSPOSE_AVX512 1
-/// 16 realizations x 16 samples in registers: samples [n, n + 16) of realizations r0 .. r0 + 15
-/// to dst[j] + n. (A per-arch function in an engine TU by target attribute: it runs on the
-/// engine's threads inside prepare_rows.) maskz forms: the plain ones pass an undefined vector
-/// that GCC 12 warns about.
-__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
-                                                             std::int64_t N, float* const* dst) {
-  const __mmask16 all = 0xFFFF;
-  std::int64_t n = 0;
-  for (; n + 16 <= N; n += 16) {
-    __m512 t[16], u[16];
-    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
-    for (int i = 0; i < 8; ++i) {
-      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
-      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-    }
-    for (int i = 0; i < 4; ++i) {
-      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
-      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
-      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
-      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
-      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
-      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
-      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
-    }
-    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
-  }
-  for (; n < N; ++n)
-    for (int j = 0; j < 16; ++j) dst[j][n] = src[n * ld + j];
-}
-
-bool have_avx512f() {
-  static const bool yes = __builtin_cpu_supports("avx512f");
-  return yes;
-}
-#endif
-
-/// [sample][ld] -> [realization][sample] for realizations [r0, r0 + rows) of `src` (rows <= 16),
-/// row i going to dst[i][0 .. N). 4 x 4 SSE2 transposes: each source line (16 realizations, one
-/// cache line) is read once and every destination row is written sequentially.
-void transpose_rows(const float* src, std::int64_t ld, std::int64_t N, std::int64_t r0,
-                    std::int64_t rows, float* const* dst) {
-#ifdef GUSTMC_TRANSPOSE_AVX512
-  if (rows == 16 && have_avx512f()) return transpose16_avx512(src + r0, ld, N, dst);
-#endif
-  std::int64_t n = 0;
-#if defined(__SSE2__)
-  const std::int64_t quads = rows / 4 * 4;
-  if (quads > 0)
-    for (; n + 4 <= N; n += 4) {
-      const float* s0 = src + n * ld + r0;
-      for (std::int64_t i = 0; i < quads; i += 4) {
-        __m128 a0 = _mm_loadu_ps(s0 + i), a1 = _mm_loadu_ps(s0 + ld + i);
-        __m128 a2 = _mm_loadu_ps(s0 + 2 * ld + i), a3 = _mm_loadu_ps(s0 + 3 * ld + i);
-        _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
-        _mm_storeu_ps(dst[i] + n, a0);
-        _mm_storeu_ps(dst[i + 1] + n, a1);
-        _mm_storeu_ps(dst[i + 2] + n, a2);
-        _mm_storeu_ps(dst[i + 3] + n, a3);
-      }
-      for (std::int64_t i = quads; i < rows; ++i)
-        for (std::int64_t k = 0; k < 4; ++k) dst[i][n + k] = s0[k * ld + i];
-    }
-#endif
-  for (; n < N; ++n)
-    for (std::int64_t i = 0; i < rows; ++i) dst[i][n] = src[n * ld + r0 + i];
-}
-
 }  // namespace
 
 /// The transposed copy of one block, laid out as the file's chunks: component c, chunk k (counted
@@ -267,7 +183,8 @@ struct Staging {
   };
   std::int64_t row = -1;  ///< first row of the block it holds; -1 = free
   std::int64_t chunk0 = 0, chunks = 0;
-  std::atomic<std::int64_t> prepared{0};  ///< rows transposed by prepare_rows
+  std::atomic<std::int64_t> prepared{0};  ///< rows final (prepare_rows called on them)
+  std::atomic<bool> engine_filled{false};  ///< rows handed out by row_destination
   std::unique_ptr<float, Free> data;
   std::size_t capacity = 0;  ///< floats
 };
@@ -339,6 +256,7 @@ Staging* Hdf5EnsembleWriter::Impl::find_or_acquire(std::int64_t row, std::int64_
     st->capacity = need;
   }
   st->prepared = 0;
+  st->engine_filled = false;
   st->row = row;
   return st;
 }
@@ -352,7 +270,7 @@ void Hdf5EnsembleWriter::Impl::transpose_into(Staging& st, const BatchView<float
     for (std::int64_t r0 = begin; r0 < end; r0 += 16) {
       const std::int64_t rows = std::min<std::int64_t>(16, end - r0);
       for (std::int64_t i = 0; i < rows; ++i) dst[i] = stage_row(st, ci, row + r0 + i);
-      transpose_rows(src, block.ld, options.samples, r0, rows, dst);
+      copy_realizations_to_rows(src, block.ld, options.samples, r0, rows, dst);
     }
   }
 }
@@ -543,8 +461,20 @@ void Hdf5EnsembleWriter::prepare_rows(std::int64_t row, std::int64_t begin, std:
       block.n_samples != m.options.samples)
     return;  // write_block reports it
   Staging* st = m.find_or_acquire(row, std::max(block.n_realizations, end));
-  m.transpose_into(*st, block, row, begin, end);
+  // The engine copied the rows already (row_destination) in its moments pass.
+  if (!st->engine_filled.load()) m.transpose_into(*st, block, row, begin, end);
   st->prepared += end - begin;
+}
+
+float* Hdf5EnsembleWriter::row_destination(std::int64_t row, std::int64_t rows, std::int64_t r,
+                                           Component c) {
+  Impl& m = *impl_;
+  const auto it = std::find(m.options.components.begin(), m.options.components.end(), c);
+  if (it == m.options.components.end() || row < 0 || r < 0 || row + r >= m.options.realizations)
+    return nullptr;
+  Staging* st = m.find_or_acquire(row, std::max(rows, r + 1));
+  st->engine_filled = true;
+  return m.stage_row(*st, static_cast<std::size_t>(it - m.options.components.begin()), row + r);
 }
 
 void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
@@ -564,6 +494,7 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
       std::lock_guard lock(m.staging_mutex);
       st->row = -1;
       st->prepared = 0;
+      st->engine_filled = false;
     }
   } release{m, st};
   // Not (fully) prepared by the engine's threads: transpose here.
@@ -747,6 +678,10 @@ class TeeSink final : public BlockSink {
     const std::int64_t kept_end = std::min(end, stored_ - row);
     if (kept_end > begin) file_.prepare_rows(row, begin, kept_end, block);
     if (also_) also_->prepare_rows(row, begin, end, block);
+  }
+  float* row_destination(std::int64_t row, std::int64_t rows, std::int64_t r, Component c) override {
+    return row + r < stored_ ? file_.row_destination(row, std::min(rows, stored_ - row), r, c)
+                             : nullptr;
   }
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override {
     if (row < stored_) file_.write_block(row, std::min(count, stored_ - row), block);

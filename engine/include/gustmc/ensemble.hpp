@@ -83,7 +83,23 @@ class BlockSink {
                             const BatchView<float>& block) {
     (void)row, (void)begin, (void)end, (void)block;
   }
+  /// Optional, for sinks that store each realization as a contiguous row of samples (the HDF5
+  /// writer's chunks): where run_ensemble should copy the n_samples values of realization
+  /// `row + r` of component `c`, or nullptr. `rows` is the block buffer's realization count (an
+  /// upper bound of the block's count). Called on the generating threads, concurrently, before
+  /// prepare_rows of the same realizations; the engine then fills the row in the pass that
+  /// accumulates the moments, so each value is read from memory once.
+  virtual float* row_destination(std::int64_t row, std::int64_t rows, std::int64_t r, Component c) {
+    (void)row, (void)rows, (void)r, (void)c;
+    return nullptr;
+  }
 };
+
+/// Copies realizations [r0, r0 + rows) (rows <= 16) of one component of an SoA block
+/// ([sample][ld]) to dst[i][0 .. n_samples): 16 x 16 register transposes (AVX-512 where the CPU
+/// has it, else 4 x 4 SSE2), each source cache line read once.
+void copy_realizations_to_rows(const float* src, std::int64_t ld, std::int64_t n_samples,
+                               std::int64_t r0, std::int64_t rows, float* const* dst);
 
 struct EnsembleRunOptions {
   std::uint64_t seed = 1;

@@ -76,6 +76,10 @@ class Hdf5EnsembleWriter final : public BlockSink {
   /// generating threads, cache-hot); write_block then only writes. Thread-safe for disjoint ranges.
   void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                     const BatchView<float>& block) override;
+  /// The staging row of realization row + r of component c (nullptr for rows past the datasets
+  /// or components not written): the engine fills it in its moments pass and prepare_rows then
+  /// has nothing left to copy.
+  float* row_destination(std::int64_t row, std::int64_t rows, std::int64_t r, Component c) override;
   /// Writes the block's rows: transposes whatever prepare_rows did not, then whole chunks of an
   /// uncompressed dataset straight to their (early-allocated, 4 KiB-aligned) file addresses, with
   /// O_DIRECT where the file system allows it, and the rest through H5Dwrite and the chunk cache.
