@@ -10,6 +10,7 @@
 
 #include "ensemble_h5.hpp"
 #include "gustmc/analysis_output.hpp"
+#include "gustmc/cuda_generator.hpp"
 #include "gustmc/ensemble.hpp"
 #include "gustmc/ensemble_config.hpp"
 #include "gustmc/error.hpp"
@@ -169,6 +170,16 @@ TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
   r = test::run_command(bin + " analyze " + dir / "missing.h5", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("missing.h5"), std::string::npos) << r.output;
+  // --backend cuda where none can run: one message naming the key, nothing written
+  r = test::run_command(bin + " run --backend cuda --set run.realizations=2 -o " + dir / "g.h5",
+                        dir / "out.txt");
+  if (!cuda_backend_available()) {
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("generator.backend"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "g.h5"));
+  } else {
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
   r = test::run_command(bin + " analyze " + dir / "a.h5" + " --set run.seed=3", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("analysis.* and loads.* keys only"), std::string::npos) << r.output;

@@ -25,6 +25,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string range;
   std::string output;
+  std::string backend;
   bool quiet = false, force = false, print_default = false, list_methods = false, list_keys = false;
 };
 
@@ -54,6 +55,7 @@ int run_run(const RunArgs& a) {
   if (!a.config_file.empty()) settings.merge_toml_file(a.config_file);
   for (const std::string& s : a.sets) settings.set_assignment(s);
   if (!a.output.empty()) settings.set("output.path", a.output);
+  if (!a.backend.empty()) settings.set("generator.backend", a.backend);
   if (!a.range.empty()) {
     const auto [first, count] = parse_realization_range(a.range);
     settings.set("run.first_realization", static_cast<std::int64_t>(first));
@@ -159,6 +161,9 @@ void add_run_command(CLI::App& app) {
                   "generate realizations A:B of the ensemble (bit-identical to those rows of the "
                   "full run)");
   sub->add_option("--output,-o", args->output, "output file (same as --set output.path=FILE)");
+  sub->add_option("--backend", args->backend,
+                  "cpu | cuda | auto (same as --set generator.backend=...; auto: the GPU when one "
+                  "is present and the method is ported)");
   sub->add_flag("--quiet,-q", args->quiet, "no progress, no summary");
   sub->add_flag("--force", args->force, "overwrite an existing output file");
   sub->add_flag("--print-default", args->print_default, "print the built-in configuration");

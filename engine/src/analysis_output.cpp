@@ -30,7 +30,7 @@ void put(hid_t obj, const std::string& name, const std::string& v) {
   h5::write_attribute(obj, {name, v}, false, 0, kField);
 }
 
-void write_channel(hid_t group, const ChannelResult& c) {
+void write_channel(hid_t group, const ChannelResult& c, double airspeed_fps) {
   const ChannelModel& m = c.model;
   put(group, "unit", m.unit);
   put(group, "sigma_hat", c.sigma_hat);
@@ -43,6 +43,7 @@ void write_channel(hid_t group, const ChannelResult& c) {
   put(group, "kurtosis", c.kurtosis);
   put(group, "band_rad_per_ft", m.band_rad_per_ft);
   put(group, "n0_rice_per_ft", m.n0_rice_per_ft());
+  put(group, "n0_rice_per_s", m.n0_rice_per_ft() * airspeed_fps);
   put(group, "rho1", m.rho1);
   put(group, "skip_samples", m.skip_samples);
   put(group, "psd_bins_inside_99", c.psd_bins_inside_99);
@@ -136,7 +137,7 @@ void write_analysis_group(std::int64_t file_id, const AnalysisResults& r, const 
   }
   for (const ChannelResult& c : r.channels) {
     Handle g = h5::create_group(c.model.is_load ? loads.get() : top.get(), c.model.name, kField);
-    write_channel(g.get(), c);
+    write_channel(g.get(), c, r.airspeed_fps);
     for (const LoadComparison& l : r.loads)
       if (c.model.is_load && l.output == c.model.name) write_load_comparison(g.get(), l);
   }

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "gustmc/cuda_generator.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/spectrum.hpp"
 // The generator plans are wired in when their headers exist in this checkout.
@@ -99,9 +100,28 @@ namespace {
 std::unique_ptr<EnsembleGenerator> build_generator(const RunConfig& config);
 }  // namespace
 
+namespace {
+/// generator.backend: the CPU plan, or the CUDA generator built from it (auto: the GPU when one is
+/// present and the method is ported).
+std::unique_ptr<EnsembleGenerator> on_backend(const RunConfig& config,
+                                              std::unique_ptr<EnsembleGenerator> cpu) {
+  const std::string& b = config.generator.backend;
+  if (b == "cpu" || config.generator.method == "test-pattern") return cpu;
+  if (b == "auto" && !cuda_backend_available()) return cpu;
+  std::shared_ptr<const EnsembleGenerator> shared(std::move(cpu));
+  try {
+    return make_cuda_generator(shared);
+  } catch (const Error&) {
+    if (b == "cuda") throw;
+    // auto: the method has no CUDA port; the CPU plan (rebuilt: the shared one is const)
+    return build_generator(config);
+  }
+}
+}  // namespace
+
 std::unique_ptr<EnsembleGenerator> make_generator(const RunConfig& config) {
   try {
-    return build_generator(config);
+    return on_backend(config, build_generator(config));
   } catch (const Error& e) {
     // The plans name their own option fields; report the `gustmc run` key that sets each.
     static const std::pair<const char*, const char*> keys[] = {

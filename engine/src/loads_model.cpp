@@ -113,6 +113,7 @@ std::optional<LoadsModel> make_loads_model(const RunConfig& c) {
   m.discrete = discretize(sys, m.dt_s, InputHold::first_order);
   const double skip_s = s.skip_s >= 0 ? s.skip_s : 5.0 / decay;
   m.skip_samples = static_cast<std::int64_t>(std::ceil(skip_s / m.dt_s));
+  if (m.skip_samples + 16 > c.samples && !s.model_given) return std::nullopt;  // default: too short
   if (m.skip_samples + 16 > c.samples)
     throw Error(Errc::invalid_input, "loads.skip_s",
                 format_number(skip_s) + " s of transient (" + std::to_string(m.skip_samples) +

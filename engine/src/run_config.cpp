@@ -72,6 +72,9 @@ const std::vector<ConfigKey> kKeys = {
     {"generator.frequency_mode", K::string, "\"fixed\"",
      "SoS frequencies: fixed (segment centroids, the paper) | randomized (within each segment)"},
     {"generator.arch", K::string, "\"auto\"", "CPU kernel architecture: auto | avx512 | avx2 | sse2"},
+    {"generator.backend", K::string, "\"cpu\"",
+     "cpu | cuda (NVIDIA GPU; SoS exact-simd, exact-libm, rotation, reinsch and the Dryden "
+     "filters) | auto (the GPU when one is present and the method is ported)"},
     {"generator.rate_method", K::string, "\"differences\"",
      "Dryden q, r: differences (Beal Eqs. 45-46) | filter (MIL-F-8785C H_q, H_r)"},
     {"generator.rate_signs", K::string, "\"+q-r\"", "q, r sign convention: +q-r | +q+r | -q+r"},
@@ -115,18 +118,21 @@ const std::vector<ConfigKey> kKeys = {
      "same from a stored file)"},
     {"analysis.levels_sigma", K::number_list, "[0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0]",
      "exceedance levels in multiples of each channel's target sigma, each 0 ... 20"},
-    {"analysis.welch_segment", K::integer, "1024",
-     "Welch PSD segment [samples], even, 8 ... samples (Hann window, 50 % overlap)"},
-    {"analysis.max_lag", K::integer, "256", "autocovariance lags [samples], 0 ... samples - 1"},
+    {"analysis.welch_segment", K::integer, "0",
+     "Welch PSD segment [samples], even, 8 ... samples (Hann window, 50 % overlap); 0 = 1024 or "
+     "the longest power of two the record holds"},
+    {"analysis.max_lag", K::integer, "-1",
+     "autocovariance lags [samples], 0 ... samples - 1; -1 = min(256, samples - 1)"},
     {"analysis.acov_realizations", K::integer, "16",
      "autocovariance from the first N realizations (it costs max_lag + 1 multiply-adds per "
      "sample); 0 = all"},
     {"analysis.flight_length_ft", K::number, "0.0",
      "flight length for P(level exceeded in a flight) [ft]; 0 = the record length"},
 
-    {"loads.model", K::string, "\"example-747\"",
+    {"loads.model", K::string, "\"auto\"",
      "linear response run over every realization: none | example-747 (rigid 747 in plunge and "
-     "pitch, NASA CR-2144) | state-space (loads.A ... D) | transfer-function"},
+     "pitch, NASA CR-2144) | state-space (loads.A ... D) | transfer-function | auto "
+     "(example-747 when w is generated from a spectrum and the record holds its transient)"},
     {"loads.states", K::integer, "0", "state-space: number of states n, 1 ... 64"},
     {"loads.A", K::number_list, "", "state-space A (n x n, row-major) [1/s]"},
     {"loads.B", K::number_list, "", "state-space B (n x m, row-major; m = len(loads.inputs))"},
@@ -544,6 +550,8 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   parse_choice<int>("generator.frequency_mode", g.frequency_mode, {{"fixed", 0}, {"randomized", 1}});
   g.arch = r.string("generator.arch");
   parse_choice<int>("generator.arch", g.arch, {{"auto", 0}, {"avx512", 1}, {"avx2", 2}, {"sse2", 3}});
+  g.backend = r.string("generator.backend");
+  parse_choice<int>("generator.backend", g.backend, {{"cpu", 0}, {"cuda", 1}, {"auto", 2}});
   g.rate_method = r.string("generator.rate_method");
   parse_choice<int>("generator.rate_method", g.rate_method, {{"differences", 0}, {"filter", 1}});
   g.rate_signs = r.string("generator.rate_signs");
@@ -628,7 +636,8 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   for (double y : an.levels_sigma)
     require(std::isfinite(y) && y >= 0 && y <= 20, "analysis.levels_sigma", y, "[0, 20] sigma");
   an.welch_segment = r.integer("analysis.welch_segment");
-  if (!r.given("analysis.welch_segment")) {  // short records: the longest power of two that fits
+  if (an.welch_segment == 0) {  // auto: 1024, or for short records the longest power of two
+    an.welch_segment = 1024;
     while (an.welch_segment > c.samples) an.welch_segment /= 2;
     if (an.welch_segment < 8) an.welch_segment = 0;  // no PSD
   } else if (an.enabled) {
@@ -637,7 +646,7 @@ RunConfig resolve_run_config(const RunSettings& settings) {
             "even values in [8, samples = " + std::to_string(c.samples) + "]");
   }
   an.max_lag = r.integer("analysis.max_lag");
-  if (!r.given("analysis.max_lag")) an.max_lag = std::min<std::int64_t>(an.max_lag, c.samples - 1);
+  if (an.max_lag == -1) an.max_lag = std::min<std::int64_t>(256, c.samples - 1);
   require(an.max_lag >= 0 && an.max_lag < c.samples, "analysis.max_lag",
           static_cast<double>(an.max_lag), "[0, samples - 1]");
   an.acov_realizations = r.integer("analysis.acov_realizations");
@@ -649,10 +658,17 @@ RunConfig resolve_run_config(const RunSettings& settings) {
 
   LoadsSettings& ld = c.loads;
   ld.model = r.string("loads.model");
-  // The built-in example responds to w: without w in the run it is off unless asked for.
-  if (!r.given("loads.model") && !seen.count(Component::w)) ld.model = "none";
+  // The built-in example responds to w: without w in the run (or with the test pattern, which
+  // has no spectrum) it is off unless asked for.
+  ld.model_given = ld.model != "auto";
+  if (!ld.model_given)
+    ld.model = !seen.count(Component::w) || g.method == "test-pattern" ? "none" : "example-747";
+  if (ld.model_given && ld.model != "none" && g.method == "test-pattern")
+    throw Error(Errc::invalid_input, "loads.model",
+                "needs a turbulence spectrum (generator.method = test-pattern has none)");
   parse_choice<int>("loads.model", ld.model,
-                    {{"none", 0}, {"example-747", 1}, {"state-space", 2}, {"transfer-function", 3}});
+                    {{"none", 0}, {"example-747", 1}, {"state-space", 2}, {"transfer-function", 3},
+                     {"auto", 4}});
   const std::int64_t states = r.integer("loads.states");
   require(states >= 0 && states <= 64, "loads.states", static_cast<double>(states), "[0, 64]");
   ld.states = states;

@@ -78,6 +78,7 @@ struct GeneratorSettings {
   std::int64_t anchor_interval = 0;  ///< SoS recurrence re-anchoring every M samples; 0 = default
   std::string frequency_mode = "fixed";  ///< SoS: fixed (centroids, the paper) | randomized
   std::string arch = "auto";         ///< CPU kernel arch: auto | avx512 | avx2 | sse2
+  std::string backend = "cpu";       ///< cpu | cuda | auto (the GPU when present and ported)
   std::string rate_method = "differences";  ///< Dryden q, r: differences (Eqs. 45-46) | filter
   std::string rate_signs = "+q-r";   ///< q, r sign convention: +q-r | +q+r | -q+r
   double vertical_tail_arm_ft = 0;   ///< c.g. to vertical tail (r by differences); 0 = unset
@@ -104,7 +105,7 @@ struct AnalysisSettings {
   bool enabled = true;
   /// Exceedance levels in multiples of each channel's target sigma.
   std::vector<double> levels_sigma{0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
-  std::int64_t welch_segment = 1024;  ///< samples per Welch segment (Hann, 50 % overlap)
+  std::int64_t welch_segment = 1024;  ///< samples per Welch segment (Hann, 50 % overlap); 0 = no PSD
   std::int64_t max_lag = 256;         ///< autocovariance lags [samples]
   std::int64_t acov_realizations = 16;  ///< autocovariance from the first N realizations; 0 = all
   double flight_length_ft = 0;        ///< exceedance-within-a-flight length; 0 = the record length
@@ -113,6 +114,7 @@ struct AnalysisSettings {
 /// The linear aircraft response run over every realization (loads_model.hpp).
 struct LoadsSettings {
   std::string model = "none";         ///< none | example-747 | state-space | transfer-function
+  bool model_given = false;           ///< set explicitly (else the default, off where it cannot run)
   std::int64_t states = 0;            ///< state-space: n
   std::vector<double> A, B, C, D;     ///< state-space, row-major, time in s
   std::vector<double> numerator, denominator;  ///< transfer-function, highest power first
