@@ -28,7 +28,7 @@ RunConfig config(const std::string& method, bool loads) {
     s.set("turbulence.model", std::string("dryden"));
     s.set("generator.rate_method", std::string("filter"));
   }
-  s.set("run.realizations", std::int64_t{128});
+  s.set("run.realizations", std::int64_t{512});
   s.set("run.length_ft", 100000.0);  // 25,000 samples
   s.set("loads.model", std::string(loads ? "example-747" : "none"));
   s.set("output.store", std::string("statistics"));

@@ -84,8 +84,10 @@ double bessel_j0(double x) {
 double sos_density(double y, double A, int K) {
   using boost::math::quadrature::gauss_kronrod;
   auto f = [&](double x) { return std::cos(x / A * y) * std::pow(bessel_j0(x), K); };
+  // |J0(x)| <= (2 / (pi x))^(1/2): J0^K < 1e-17 beyond x = (2/pi) e^(78/K) (x = 5 for K = 100)
+  const double x_end = std::min(200.0, std::max(5.0, 2.0 / kPi * std::exp(78.0 / K)) + 1.0);
   double sum = 0;
-  for (double x = 0; x < 200.0; x += 1.0) sum += gauss_kronrod<double, 31>::integrate(f, x, x + 1.0, 5, 1e-12);
+  for (double x = 0; x < x_end; x += 1.0) sum += gauss_kronrod<double, 31>::integrate(f, x, x + 1.0, 5, 1e-12);
   return sum / (A * kPi);
 }
 
