@@ -8,17 +8,25 @@ in-situ); the layout read here is documented at the top of engine/include/gustmc
 and engine/include/gustmc/hdf5_output.hpp. One PNG per figure goes into DIR:
 
   fig1_6_spectra.png        von Karman (Beal Fig. 1) and Dryden (Fig. 6) Phi_u, Phi_w: psd_target
-                            of a von Karman file and of a Dryden file
+                            (the spectrum of the sampled sequence: aliased for the filter methods,
+                            zero above the band edge for SoS) of a von Karman and a Dryden file
   fig5_histories.png        the first realization's u and w against x [ft] (Fig. 5)
   fig7_sample_hold.png      spectrum of sample-and-hold white noise, Beal Eqs. 25-26 (Fig. 7):
                             analytic (no file stores the noise), beside a Dryden file's Phi
   fig2_4_beal_tradeoff.png  CPU time ratio and mean |error| / sigma against the tolerance delta
                             (Figs. 2-4), parsed from the output of bench/beal_tradeoff
-  psd_<file>.png            Welch PSD estimate vs the analytic Phi with the 99 % chi-square band
-  exceedance.png            up-crossing rates N(y), Monte Carlo (95 % Poisson CI) vs Rice and the
-                            sampled-Gaussian rate; SoS files show their tail bound A K
+  psd_<file>.png            Welch PSD estimate vs psd_target, with the 99 % chi-square band around
+                            psd_expected (the expectation of the Welch estimate); SoS files (a
+                            line spectrum) get no band
+  exceedance.png            up-crossing rates N(y), Monte Carlo (95 % CI from the between-record
+                            variance of the counts) vs Rice, the sampled-Gaussian rate and, for SoS,
+                            gustmc's SoS prediction rate_sos_per_ft; SoS files show their bound A K
   loads_exceedance.png      /analysis/loads/<output> crossings vs Rice with the PSD-method sigma and
-                            N0 (CS-25.341(b)), the design level and the limit load
+                            N0 (CS-25.341(b)) and with the N0 a record sampled at dt shows (what the
+                            Monte-Carlo count estimates), the design level and the limit load
+
+It also prints the numbers it draws (bins inside the band, Monte Carlo / prediction ratios at 0,
+2, 3, 4 sigma, the PSD method vs Monte Carlo for every loads output).
 
 A figure whose data are not in the given files is skipped with a note on stdout. Exit status: 0 on
 success, 2 for a bad argument or a file that is not an analysed gustmc file.
@@ -272,11 +280,21 @@ def fig_spectra(files, out_dir):
             s2 = ch.a("sigma_spec") ** 2
             om, ph = _positive(ch.d("omega_rad_per_ft"), ch.d("psd_target") / s2)
             L = f.root.get(f"L_{c}_ft")
-            hi = om >= 0.1 * om.max()  # the last decade: the inertial-range slope
+            # psd_target is the spectrum of the sampled sequence: aliased towards pi/Dx for the
+            # filter methods, zero above the band edge for SoS. The inertial-range slope is fitted
+            # over the decade ending at a quarter of the band (aliasing there is ~2 % for Dryden).
+            band = ch.a("band_rad_per_ft")
+            top = 0.25 * (band if np.isfinite(band) and band > 0 else om.max())
+            hi = (om >= 0.1 * top) & (om <= top)
             slope = np.polyfit(np.log(om[hi]), np.log(ph[hi]), 1)[0] if hi.sum() > 2 else float("nan")
             ax.loglog(om, ph, style, lw=1.8,
                       label=f"Φ_{c}/σ_{c}²  (σ_{c} = {ch.a('sigma_spec'):.3g} ft/s"
-                            + (f", L_{c} = {L:g} ft" if L else "") + f"; slope {slope:.2f})")
+                            + (f", L_{c} = {L:g} ft" if L else "")
+                            + f"; slope {slope:.2f} over {0.1 * top:.2g}–{top:.2g} rad/ft)")
+            if np.isfinite(band) and band < 0.98 * np.nanmax(ch.d("omega_rad_per_ft")) and c == "u":
+                ax.axvline(band, color="k", lw=0.7, ls=":")
+                ax.text(band, 0.03, " SoS band edge\n (Φ = 0 above)", transform=ax.get_xaxis_transform(),
+                        fontsize=7.5)
         h = f.root.get("turbulence.altitude_ft")
         ax.set_title(f"{title}\n{f.root.get('turbulence.spec', '')}, h = {h:g} ft "
                      f"(from {os.path.basename(f.path)})", fontsize=9.5)
@@ -287,8 +305,10 @@ def fig_spectra(files, out_dir):
     if len(panels) == 1:
         missing = "Dryden (Fig. 6)" if dr is None else "von Kármán (Fig. 1)"
         print(f"note {name}: no {missing} file given: drew one panel")
-    fig.suptitle("Spectra of the turbulence model: psd_target of /analysis normalised to unit σ as "
-                 "in the paper (Ω from 2π/(analysis.welch_segment Dx) to π/Dx)", fontsize=10)
+    fig.suptitle("Spectra of the sampled sequences: psd_target of /analysis normalised to unit σ as "
+                 "in the paper (Ω from 2π/(analysis.welch_segment Dx) to π/Dx)\n"
+                 "filter methods: the aliased spectrum (it rises above the continuous Φ near π/Dx); "
+                 "SoS: the retained band, zero above its edge", fontsize=9.5)
     fig.tight_layout()
     return _save(fig, out_dir, name)
 
@@ -501,8 +521,14 @@ def fig_beal(beal_path, out_dir):
 
 
 def fig_psd(f, out_dir):
-    """Welch estimate against the analytic Phi, spectrum above and ratio below (where the 99 %
-    chi-square band of the ratio, from psd_dof, is visible)."""
+    """Welch estimate against the spectrum of the sampled sequence, spectrum above and ratio below.
+
+    psd_target is the spectrum of the SAMPLED sequence (aliased for the filter methods, zero above
+    the band edge for SoS); psd_expected is the expectation of the Welch estimate itself
+    (psd_target seen through the Hann window), so the 99 % chi-square band of psd_dof is drawn
+    around psd_expected, as gustmc tests it (psd_bins_inside_99). An SoS record is a line spectrum
+    (the same K lines in every segment): psd_expected and psd_bins_inside_99 are NaN and no band
+    is drawn; its ratio panel divides by psd_target."""
     name = f"psd_{f.stem}.png"
     chans = [(c, f.channels[c]) for c in GUST_COMPONENTS
              if c in f.channels and f.channels[c].d("psd_hat") is not None]
@@ -511,36 +537,75 @@ def fig_psd(f, out_dir):
         return _skip(name, f"{f.path} has no psd_hat")
     ncol = min(4, len(chans))
     nrow = (len(chans) + ncol - 1) // ncol
-    fig = plt.figure(figsize=(4.4 * ncol, 4.3 * nrow + 0.6))
+    width = max(4.4 * ncol, 13.0)
+    fig = plt.figure(figsize=(width, 4.3 * nrow + 0.9))
     outer = fig.add_gridspec(nrow, ncol, hspace=0.42, wspace=0.34)
+    summary = []
     for i, (label, ch) in enumerate(chans):
         inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[2.2, 1], hspace=0.05)
         ax = fig.add_subplot(inner[0])
         axr = fig.add_subplot(inner[1], sharex=ax)
         om = ch.d("omega_rad_per_ft")
-        k = om > 0
-        om, hat, tgt, dof = om[k], ch.d("psd_hat")[k], ch.d("psd_target")[k], ch.d("psd_dof")[k]
+        # bins 1 ... N/2 - 1, as gustmc tests them (the DC and Nyquist bins have half the dof)
+        k = np.zeros(om.shape, dtype=bool)
+        k[1:-1] = True
+        k &= om > 0
+        exp_all = ch.d("psd_expected")
+        if exp_all is None:  # a file from before psd_expected: no band centre to draw
+            exp_all = np.full(om.shape, np.nan)
+        om, hat, tgt, dof, ex = (om[k], ch.d("psd_hat")[k], ch.d("psd_target")[k],
+                                 ch.d("psd_dof")[k], exp_all[k])
         lo, hi = chi2_ratio_band(dof, 0.99)
-        ok = np.isfinite(tgt) & (tgt > 0)
-        ax.fill_between(om[ok], (tgt * lo)[ok], (tgt * hi)[ok], color="C1", alpha=0.35, lw=0)
-        ax.loglog(om[ok], tgt[ok], color="C1", lw=1.1, label="analytic Φ (psd_target)")
-        ax.loglog(om, np.where(hat > 0, hat, np.nan), ".", ms=2, color="C0", label="Welch estimate")
-        if np.any(ok):  # a line spectrum's empty bins would stretch the axis over 20 decades
-            ax.set_ylim(bottom=max(np.nanmin(np.where(hat > 0, hat, np.nan)), 1e-3 * tgt[ok].min()))
+        okt = np.isfinite(tgt) & (tgt > 0)
+        oke = np.isfinite(ex) & (ex > 0)
+        banded = bool(np.any(oke))
+        inside = ch.a("psd_bins_inside_99")
+        if banded:
+            ax.fill_between(om[oke], (ex * lo)[oke], (ex * hi)[oke], color="C1", alpha=0.35, lw=0)
+        ax.loglog(om[okt], tgt[okt], color="C1", lw=1.1, label="Φ of the sampled sequence (psd_target)")
+        if banded:
+            ax.loglog(om[oke], ex[oke], color="C3", lw=0.8, ls="--",
+                      label="E[Welch] = Φ through the Hann window (psd_expected)")
+        ax.loglog(om, np.where(hat > 0, hat, np.nan), ".", ms=2, color="C0", label="Welch estimate (psd_hat)")
+        if np.any(okt):  # a line spectrum's empty bins would stretch the axis over 20 decades
+            ax.set_ylim(bottom=max(np.nanmin(np.where(hat > 0, hat, np.nan)), 1e-3 * tgt[okt].min()))
         unit = ch.unit or "unit"
         ax.set_ylabel(f"Φ [({unit})²/(rad/ft)]", fontsize=8.5)
-        inside = ch.a("psd_bins_inside_99")
-        ax.set_title(f"{label}: {100 * inside:.1f} % of bins in the 99 % band", fontsize=9)
+        if np.isfinite(inside):
+            title = f"{label}: {100 * inside:.1f} % of bins in the 99 % band"
+            summary.append(f"{label} {100 * inside:.1f} %")
+        else:
+            title = f"{label}: line spectrum, no χ² band" if f.is_sos else f"{label}: no χ² band"
+            summary.append(f"{label} no band")
+        ax.set_title(title, fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.tick_params(labelbottom=False, labelsize=8)
         if i == 0:
-            ax.legend(fontsize=7, loc="lower left")
-        ratio = np.where(ok, hat / np.where(ok, tgt, 1.0), np.nan)
-        axr.fill_between(om[ok], lo[ok], hi[ok], color="C1", alpha=0.35, lw=0,
-                         label="99 % χ² band (psd_dof)")
-        axr.axhline(1.0, color="C1", lw=0.8)
-        axr.semilogx(om, ratio, ".", ms=2, color="C0")
-        axr.set_ylim(0.5, 1.5)
+            ax.legend(fontsize=6.5, loc="lower left")
+        if banded:
+            ratio = np.where(oke, hat / np.where(oke, ex, 1.0), np.nan)
+            axr.fill_between(om[oke], lo[oke], hi[oke], color="C1", alpha=0.35, lw=0,
+                             label="99 % χ² band (psd_dof)")
+            axr.axhline(1.0, color="C3", lw=0.8, ls="--")
+            # where the window matters: the sampled spectrum relative to the band centre
+            axr.semilogx(om[oke & okt], (tgt / np.where(oke, ex, 1.0))[oke & okt], color="C1", lw=0.9,
+                         label="psd_target / psd_expected")
+            axr.semilogx(om, ratio, ".", ms=2, color="C0")
+            r_ok = ratio[np.isfinite(ratio)]
+            spread = max(np.nanmax(hi[oke]) - 1, 1 - np.nanmin(lo[oke]),
+                         np.percentile(np.abs(r_ok - 1), 99.5) if r_ok.size else 0)
+            half = min(0.5, max(0.05, 1.3 * spread))
+            axr.set_ylim(1 - half, 1 + half)
+            axr.set_ylabel("estimate / psd_expected", fontsize=8)
+        else:
+            ratio = np.where(okt, hat / np.where(okt, tgt, 1.0), np.nan)
+            axr.axhline(1.0, color="C1", lw=0.8)
+            axr.semilogx(om, ratio, ".", ms=2, color="C0")
+            axr.set_ylim(*((0.0, 2.0) if f.is_sos else (0.5, 1.5)))
+            axr.set_ylabel("estimate / psd_target", fontsize=8)
+            axr.text(0.02, 0.94, "line spectrum: no χ² band\n(psd_bins_inside_99 = NaN)" if f.is_sos
+                     else "no psd_expected for this channel (no autocovariance\nin /analysis): no χ² band",
+                     transform=axr.transAxes, fontsize=6.8, va="top")
         band = ch.a("band_rad_per_ft")
         if np.isfinite(band) and band < 0.98 * om.max():  # an SoS band edge below Nyquist
             for a_ in (ax, axr):
@@ -548,25 +613,36 @@ def fig_psd(f, out_dir):
             ax.text(band, 0.97, " SoS band edge", transform=ax.get_xaxis_transform(), fontsize=7,
                     va="top")
         axr.set_xlabel("Ω [rad/ft]", fontsize=8.5)
-        axr.set_ylabel("estimate / Φ", fontsize=8.5)
         axr.tick_params(labelsize=8)
         axr.grid(True, alpha=0.3)
-        if i == 0:
-            axr.legend(fontsize=7, loc="lower left")
+        if i == 0 and banded:
+            axr.legend(fontsize=6.5, loc="lower left")
     note = ""
-    if f.is_sos and str(f.root.get("generator.frequency_mode", "fixed")) == "fixed":
+    if f.is_sos:
         K = next(int(ch.a("sos_terms")) for ch in f.channels.values() if ch.attrs.get("sos_terms"))
-        note = (f"\nSoS with K = {K} fixed frequencies is a line spectrum: the estimate follows Φ only "
-                f"where several lines share a bin (generator.frequency_mode = randomized spreads them)")
-    fig.suptitle(f"Ensemble-averaged Welch PSD vs analytic Φ ({f.root.get('turbulence.spec', '')}), "
-                 f"{f.describe()}{note}", fontsize=9.5)
-    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.07, top=0.88 if note else 0.91)
+        mode = str(f.root.get("generator.frequency_mode", "fixed"))
+        note = (f"\nSoS with K = {K} {mode} frequencies is a line spectrum (the same K lines in every "
+                f"segment): no χ² band applies (psd_bins_inside_99 = NaN); the estimate follows Φ only "
+                f"where several lines share a bin")
+    import textwrap
+    head = (f"Ensemble-averaged Welch PSD vs the spectrum of the sampled sequence "
+            f"({f.root.get('turbulence.spec', '')}), {f.describe()}")
+    chars = int(width * 12)  # about 12 characters per inch at 9.5 pt
+    text = "\n".join(textwrap.fill(t, chars) for t in (head + note).split("\n"))
+    fig.suptitle(text, fontsize=9.5)
+    lines = text.count("\n") + 1
+    fig.subplots_adjust(left=0.06 if ncol > 2 else 0.09, right=0.98, bottom=0.07,
+                        top=1 - (0.55 + 0.22 * lines) / fig.get_figheight())
+    print(f"{name}: " + ("no χ² band (SoS line spectrum); " if f.is_sos else
+                         "bins inside the 99 % χ² band of psd_expected: ") + ", ".join(summary))
     return _save(fig, out_dir, name)
 
 
 def _rate_points(ax, ch, color, per, x_scale):
-    """Monte-Carlo up-crossing rates of `ch` against level/x_scale with 95 % Poisson CI; levels
-    without a crossing show their upper bound only."""
+    """Monte-Carlo up-crossing rates of `ch` against level/x_scale with their 95 % interval
+    (rate_ci_lo/hi_per_ft: from the between-record variance of the counts, up_count_se, with
+    Garwood's Poisson interval as the floor for rare crossings); levels without a crossing show
+    their upper bound only."""
     lev = ch.d("level")
     x = lev / x_scale
     up = ch.d("rate_up_per_ft") * per
@@ -591,7 +667,27 @@ def _style_legend(ax, entries, loc, title=None):
     ax.add_artist(leg)
 
 
+def _ratio_points(ax, x, num, lo, hi, den, color, dx):
+    """num/den with the interval [lo, hi]/den where both are positive; returns the ratios."""
+    ok = (den > 0) & (num > 0) & np.isfinite(den)
+    r = num[ok] / den[ok]
+    ax.errorbar(x[ok] + dx, r, yerr=[r - lo[ok] / den[ok], hi[ok] / den[ok] - r], fmt="o", ms=3.5,
+                color=color, capsize=2, lw=0.9)
+    out = np.full(num.shape, np.nan)
+    out[ok] = r
+    return out
+
+
+EXCEEDANCE_TABLE_SIGMAS = (0.0, 2.0, 3.0, 4.0)
+
+
 def fig_exceedance(files, out_dir, components):
+    """Per component: N(y) from the Monte-Carlo counts against Rice, the sampled-Gaussian rate
+    (Owen's T with rho1) and, for a K-term SoS, gustmc's own SoS prediction rate_sos_per_ft
+    (density of K random-phase sines and E|y'| from the characteristic function); below, Monte
+    Carlo / sampled Gaussian (the SoS tail deficit, with the SoS prediction's own ratio
+    1 + sos_rate_error), and Monte Carlo / the file's own prediction (SoS: rate_sos_per_ft;
+    filter methods: the sampled Gaussian), which is 1 where gustmc predicts its generator."""
     name = "exceedance.png"
     comps = [c for c in components if any(c in f.channels and f.channels[c].d("level") is not None
                                            for f in files)]
@@ -599,14 +695,17 @@ def fig_exceedance(files, out_dir, components):
         return _skip(name, f"no level-crossing data (level, rate_up_per_ft) for {','.join(components)}")
     ncol = min(2, len(comps))
     nrow = (len(comps) + ncol - 1) // ncol
-    fig = plt.figure(figsize=(7.6 * ncol, 7.4 * nrow))
-    outer = fig.add_gridspec(nrow, ncol, hspace=0.25, wspace=0.18)
+    fig = plt.figure(figsize=(7.6 * ncol, 9.0 * nrow))
+    outer = fig.add_gridspec(nrow, ncol, hspace=0.2, wspace=0.18)
     any_sos = False
+    table = []
     for i, c in enumerate(comps):
-        inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[3, 1.25], hspace=0.06)
+        inner = outer[i // ncol, i % ncol].subgridspec(3, 1, height_ratios=[3, 1.15, 1.15], hspace=0.07)
         ax = fig.add_subplot(inner[0])
         axr = fig.add_subplot(inner[1], sharex=ax)
-        ymin, file_entries, xmax = [], [], 0.0
+        axo = fig.add_subplot(inner[2], sharex=ax)
+        ymin, ymax, file_entries, xmax = [], [], [], 0.0
+        nf = sum(1 for f in files if c in f.channels)
         for k, f in enumerate(files):
             ch = f.channels.get(c)
             if ch is None or ch.d("level") is None:
@@ -616,70 +715,92 @@ def fig_exceedance(files, out_dir, components):
             x = _rate_points(ax, ch, color, 1.0, s)
             xs = np.linspace(0, x.max(), 200)
             ax.plot(xs, ch.a("n0_rice_per_ft") * np.exp(-0.5 * xs ** 2), "-", color=color, lw=1.1)
-            if ch.d("rate_discrete_per_ft") is not None:
-                ax.plot(x, ch.d("rate_discrete_per_ft"), "--", color=color, lw=0.9)
-            hi = ch.d("rate_ci_hi_per_ft")
-            ymin.append(np.nanmin(np.where(hi > 0, hi, np.nan)))
-            xmax = max(xmax, x.max())
-            # Monte Carlo / the sampled-Gaussian rate: 1 for a Gaussian process, at every level
+            up, lo, hi = ch.d("rate_up_per_ft"), ch.d("rate_ci_lo_per_ft"), ch.d("rate_ci_hi_per_ft")
             disc = ch.d("rate_discrete_per_ft")
+            sos = ch.d("rate_sos_per_ft")
             if disc is not None:
-                up, lo = ch.d("rate_up_per_ft"), ch.d("rate_ci_lo_per_ft")
-                ok = (disc > 0) & (up > 0)
-                r = up[ok] / disc[ok]
-                axr.errorbar(x[ok] + 0.04 * (k - 1), r, yerr=[r - lo[ok] / disc[ok], hi[ok] / disc[ok] - r],
-                             fmt="o", ms=3.5, color=color, capsize=2, lw=0.9)
-                if ch.d("sos_rate_error") is not None:
-                    axr.plot(x, 1 + ch.d("sos_rate_error"), ":", color=color, lw=1.6)
+                ax.plot(x, disc, "--", color=color, lw=0.9)
+            if sos is not None:
+                ax.plot(x, np.where(sos > 0, sos, np.nan), ":", color=color, lw=1.7)
+            ymin.append(np.nanmin(np.where(hi > 0, hi, np.nan)))
+            ymax.append(np.nanmax(hi))
+            xmax = max(xmax, x.max())
+            shift = 0.05 * (k - (nf - 1) / 2)
+            r_gauss = r_own = np.full(x.shape, np.nan)
+            if disc is not None:
+                r_gauss = _ratio_points(axr, x, up, lo, hi, disc, color, shift)
+                if ch.d("sos_rate_error") is not None:  # the SoS prediction / the Gaussian one
+                    axr.plot(x, 1 + ch.d("sos_rate_error"), ":", color=color, lw=1.7)
+                own = sos if sos is not None else disc
+                r_own = _ratio_points(axo, x, up, lo, hi, own, color, shift)
             text = (f"{f.label}: N0 = {ch.a('n0_rice_per_ft'):.3g}/ft over Ω ≤ "
                     f"{ch.a('band_rad_per_ft'):.3g} rad/ft, ρ1 = {ch.a('rho1'):.5f}")
             if ch.attrs.get("sos_terms"):
                 any_sos = True
                 K = int(ch.a("sos_terms"))
                 bound = ch.a("sos_tail_bound") / s
-                text += f"; K = {K}, kurtosis {ch.a('sos_kurtosis'):.4f}, A K = {bound:.2f} σ"
-                if ch.d("sos_rate_error") is not None:
-                    corr = ch.d("rate_discrete_per_ft") * (1 + ch.d("sos_rate_error"))
-                    ax.plot(x, np.where(corr > 0, corr, np.nan), ":", color=color, lw=1.6)
+                text += (f"; kurtosis {ch.a('sos_kurtosis'):.4f}, E|y'| = "
+                         f"{ch.a('sos_derivative_ratio'):.4f} × Gaussian, A K = {bound:.2f} σ")
                 if bound <= 1.25 * x.max():
                     xmax = max(xmax, 1.03 * bound)
-                    for a_ in (ax, axr):
+                    for a_ in (ax, axr, axo):
                         a_.axvline(bound, color=color, lw=1.0, ls="-.")
                     ax.annotate(f"A K = σ√(2K)\n= {bound:.2f} σ", (bound, 0.5), xycoords=("data", "axes fraction"),
                                 xytext=(-4, 0), textcoords="offset points", ha="right", fontsize=7.5, color=color)
             file_entries.append((text, dict(color=color, marker="o", ls="-", ms=4)))
             for w in str(ch.attrs.get("warnings") or "").splitlines():
                 print(f"note exceedance ({os.path.basename(f.path)}): {w}")
+            for h in EXCEEDANCE_TABLE_SIGMAS:
+                j = int(np.argmin(np.abs(x - h)))
+                if abs(x[j] - h) > 0.02:
+                    continue
+                se_rel = ch.d("up_count_se")[j] / ch.d("up")[j] if ch.d("up_count_se") is not None \
+                    and ch.d("up")[j] > 0 else float("nan")
+                table.append((c, f.label, h, int(ch.d("up")[j]), se_rel, r_gauss[j],
+                              r_own[j] if sos is not None else float("nan"),
+                              (1 + ch.d("sos_rate_error")[j]) if sos is not None else float("nan")))
         ax.set_yscale("log")
-        if ymin:
-            ax.set_ylim(bottom=0.3 * min(ymin))
+        if ymin:  # headroom above N0 for the file legend
+            ax.set_ylim(bottom=0.3 * min(ymin), top=40 * max(ymax))
         ax.set_xlim(-0.15, xmax + 0.15)
         ax.tick_params(labelbottom=False)
-        axr.axhline(1.0, color="k", lw=0.7)
-        axr.set_ylim(0, 2)
-        axr.grid(True, alpha=0.3)
-        axr.set_ylabel("MC / sampled Gaussian", fontsize=8.5)
-        axr.set_xlabel(f"level y / σ_{c}  (σ: the generator's own σ, sigma_generated)")
+        axr.tick_params(labelbottom=False)
+        for a_, lab, yl in ((axr, "MC / sampled\nGaussian", (0, 2)), (axo, "MC / own\nprediction", (0.5, 1.5))):
+            a_.axhline(1.0, color="k", lw=0.7)
+            a_.set_ylim(*yl)
+            a_.grid(True, alpha=0.3)
+            a_.set_ylabel(lab, fontsize=8.5)
+        axr.text(0.01, 0.06, "dotted: gustmc's SoS prediction / sampled Gaussian (1 + sos_rate_error)",
+                 transform=axr.transAxes, fontsize=7)
+        axo.text(0.01, 0.06, "own prediction: rate_sos_per_ft for SoS, the sampled Gaussian for a filter",
+                 transform=axo.transAxes, fontsize=7)
+        axo.set_xlabel(f"level y / σ_{c}  (σ: the generator's own σ, sigma_generated)")
         ax.set_ylabel("up-crossings of +y per ft of path [1/ft]")
         ax.set_title(f"{c}: exceedance N(y), Monte Carlo vs Rice N0 exp(−y²/2σ²)", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         from matplotlib.lines import Line2D
         ax.legend([Line2D([], [], **kw) for _, kw in file_entries], [t for t, _ in file_entries],
-                  fontsize=6.8, loc="upper right")
+                  fontsize=6.5, loc="upper right")
         ax.add_artist(ax.get_legend())
-        styles = [("Monte Carlo up-crossings of +y (95 % Poisson CI)", dict(marker="o", ls="none", ms=4)),
+        styles = [("Monte Carlo up-crossings of +y (95 % CI, between-record variance)",
+                   dict(marker="o", ls="none", ms=4)),
                   ("down-crossings of −y", dict(marker="x", ls="none", ms=4)),
                   ("no crossing: 95 % upper bound", dict(marker="v", ls="none", mfc="none", ms=5)),
                   ("Rice, N0 from the band-limited Φ", dict(ls="-")),
                   ("sampled Gaussian (Owen's T, ρ1)", dict(ls="--"))]
         if any_sos:
-            styles += [("SoS: sampled Gaussian × (1 + Edgeworth error, sos_rate_error)", dict(ls=":", lw=1.6))]
+            styles += [("SoS prediction: K random-phase sines (rate_sos_per_ft)", dict(ls=":", lw=1.7))]
         _style_legend(ax, styles, "lower left")
+    if table:
+        print(f"{name}: component | file | level | up-crossings | se/count | MC/sampled Gaussian | "
+              f"MC/SoS prediction | SoS prediction/Gaussian")
+        for c, lab, h, n, se, rg, ro, rs in table:
+            print(f"  {c} | {lab} | {h:g} σ | {n} | {se:.4f} | {rg:.4f} | {ro:.4f} | {rs:.4f}")
     fig.suptitle("Level-crossing exceedance curves  ·  " +
                  "; ".join(f"{f.label}: {f.analysis.get('realizations')} × "
                            f"{float(f.analysis.get('samples')) * f.dx_ft:,.0f} ft" for f in files),
                  fontsize=9.5)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.93)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.06, top=0.935)
     return _save(fig, out_dir, name)
 
 
@@ -694,8 +815,26 @@ def fig_loads(files, out_dir):
     if not items:
         return _skip(name, "no /analysis/loads/<output> with psd_* attributes in the given files")
     items = items[:3]
-    fig, axes = plt.subplots(1, len(items), figsize=(7.8 * len(items), 5.8), squeeze=False)
-    for ax, (f, k, ch) in zip(axes[0], items):
+    print(f"{name}: PSD method vs Monte Carlo (95 % CI), every loads output")
+    for f in files:
+        for k, ch in sorted(f.loads.items()):
+            if "psd_sigma" not in ch.attrs:
+                continue
+            u = ch.unit
+            print(f"  {os.path.basename(f.path)} {k} [{u}]: "
+                  f"sigma {ch.a('psd_sigma'):.5g} vs {ch.a('mc_sigma'):.5g} "
+                  f"[{ch.a('mc_sigma_lo'):.5g}, {ch.a('mc_sigma_hi'):.5g}]; "
+                  f"A-bar {ch.a('psd_a_bar'):.5g} vs {ch.a('mc_a_bar'):.5g}; "
+                  f"N0 {ch.a('psd_n0_per_s'):.4g}/s (sampled {ch.a('psd_n0_sampled_per_s'):.4g}/s) vs "
+                  f"{ch.a('mc_n0_per_s'):.4g} [{ch.a('mc_n0_lo'):.4g}, {ch.a('mc_n0_hi'):.4g}]/s; "
+                  f"design level {ch.a('psd_design_level'):.4g} vs {ch.a('mc_design_level'):.4g} "
+                  f"[{ch.a('mc_design_lo'):.4g}, {ch.a('mc_design_hi'):.4g}]; "
+                  f"U_sigma A-bar {ch.a('psd_limit_increment'):.4g} vs {ch.a('mc_limit_increment'):.4g} "
+                  f"[{ch.a('mc_limit_lo'):.4g}, {ch.a('mc_limit_hi'):.4g}]")
+    fig, axes = plt.subplots(2, len(items), figsize=(7.8 * len(items), 7.6), squeeze=False,
+                             sharex="col", gridspec_kw=dict(height_ratios=[3, 1.1], hspace=0.05))
+    for j, (f, k, ch) in enumerate(items):
+        ax, axr = axes[0][j], axes[1][j]
         per_h = 3600.0 * f.airspeed_fps  # rates per ft -> per hour of flight
         unit = ch.unit
         _rate_points(ax, ch, "C0", per_h, 1.0)
@@ -708,17 +847,21 @@ def fig_loads(files, out_dir):
         xs = np.linspace(0, xmax, 300)
         h = []
         h += ax.plot(xs, n0_psd * np.exp(-0.5 * (xs / s_psd) ** 2), "-", color="C1", lw=1.5,
-                     label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = {n0_psd / 3600:.3g}/s "
-                           f"(Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
-        n0_smp = ch.a("psd_n0_sampled_per_s") * 3600.0  # newer files: arccos(rho1) / (2 pi dt)
+                     label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = psd_n0_per_s = "
+                           f"{n0_psd / 3600:.3g}/s (Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
+        # arccos(rho1) / (2 pi dt): the zero up-crossing rate of the PSD method's spectrum in a
+        # record sampled at dt, which is what counting crossings of the sampled histories estimates
+        n0_smp = ch.a("psd_n0_sampled_per_s") * 3600.0
         if np.isfinite(n0_smp) and n0_smp > 0:
-            h += ax.plot(xs, n0_smp * np.exp(-0.5 * (xs / s_psd) ** 2), ":", color="C1", lw=1.4,
-                         label=f"PSD σ with the sampled record's N0 = {n0_smp / 3600:.3g}/s (what MC counts)")
+            h += ax.plot(xs, n0_smp * np.exp(-0.5 * (xs / s_psd) ** 2), ":", color="C1", lw=1.6,
+                         label=f"PSD σ with N0 sampled at dt = psd_n0_sampled_per_s = {n0_smp / 3600:.3g}/s "
+                               f"(what the MC count estimates)")
         h += ax.plot(xs, n0_mc * np.exp(-0.5 * (xs / s_mc) ** 2), "--", color="C0", lw=1.0,
                      label=f"Rice with the Monte-Carlo σ = {s_mc:.4g} {unit}, N0 = {n0_mc / 3600:.3g}/s")
         from matplotlib.lines import Line2D
         h.append(Line2D([], [], color="C0", marker="o", ls="none", ms=4,
-                        label="Monte Carlo up-crossings (95 % CI; x: down, ▽: none, upper bound)"))
+                        label="Monte Carlo up-crossings (95 % CI from the between-record variance; "
+                              "x: down, ▽: none, upper bound)"))
         h.append(ax.axhline(rate, color="k", lw=0.7, ls=":", label=f"design rate {rate:g} per hour"))
         h += ax.plot([d_psd], [rate], "D", color="C1", ms=7, label=f"design level, PSD: {d_psd:.3f} {unit}")
         lo, hi = ch.a("mc_design_lo"), ch.a("mc_design_hi")
@@ -737,18 +880,42 @@ def fig_loads(files, out_dir):
         ax.set_xlim(0, xmax)
         ax.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
         ax.set_ylabel("up-crossings of +y per hour of flight")
+        n0_line = (f"N0: PSD {n0_psd / 3600:.4g}/s, sampled at dt {n0_smp / 3600:.4g}/s, MC "
+                   f"{n0_mc / 3600:.4g} [{ch.a('mc_n0_lo') :.4g}, {ch.a('mc_n0_hi'):.4g}]/s"
+                   if np.isfinite(n0_smp) else "")
         ax.set_title(f"{k}: {f.label}, {f.analysis.get('realizations')} × "
                      f"{float(f.analysis.get('samples')) * f.dx_ft / f.airspeed_fps:.0f} s\n"
                      f"Ā = {ch.a('psd_a_bar'):.4g} (PSD) vs {ch.a('mc_a_bar'):.4g} "
-                     f"[{ch.a('mc_a_bar_lo'):.4g}, {ch.a('mc_a_bar_hi'):.4g}] (MC) {unit} per ft/s",
-                     fontsize=9.5)
+                     f"[{ch.a('mc_a_bar_lo'):.4g}, {ch.a('mc_a_bar_hi'):.4g}] (MC) {unit} per ft/s"
+                     + (f"\n{n0_line}" if n0_line else ""), fontsize=9.5)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(handles=h, fontsize=7, loc="upper right")
+        ax.tick_params(labelbottom=False)
+        ax.set_xlabel("")
+        # Monte Carlo / Rice with the PSD sigma and the sampled N0: 1 where the count estimates what
+        # the PSD method predicts for a record sampled at dt; the continuous-N0 curve sits at
+        # psd_n0_per_s / psd_n0_sampled_per_s
+        lev, up = ch.d("level"), ch.d("rate_up_per_ft") * per_h
+        clo, chi = ch.d("rate_ci_lo_per_ft") * per_h, ch.d("rate_ci_hi_per_ft") * per_h
+        have_smp = bool(np.isfinite(n0_smp) and n0_smp > 0)
+        n0_ref = n0_smp if have_smp else n0_psd
+        ref = n0_ref * np.exp(-0.5 * (lev / s_psd) ** 2)
+        _ratio_points(axr, lev, up, clo, chi, ref, "C0", 0.0)
+        axr.axhline(1.0, color="C1", lw=1.4, ls=":" if have_smp else "-")
+        if have_smp:
+            axr.axhline(n0_psd / n0_smp, color="C1", lw=1.2, ls="-")
+            axr.text(0.01, 0.06, f"MC / PSD σ with the sampled N0 (dotted, 1); solid: continuous N0, "
+                                 f"psd_n0_per_s / psd_n0_sampled_per_s = {n0_psd / n0_smp:.4f}",
+                     transform=axr.transAxes, fontsize=7)
+        axr.set_ylim(0.5, 1.5)
+        axr.grid(True, alpha=0.3)
+        axr.set_ylabel("MC / PSD method\n(sampled N0)" if have_smp else "MC / PSD method", fontsize=8.5)
+        axr.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
     desc = str(items[0][0].loads_attrs.get("description", ""))
     if len(desc) > 170:
         desc = desc[:167] + "..."
     fig.suptitle("Load exceedance, Monte Carlo vs the PSD method of CS-25.341(b)\n" + desc, fontsize=9)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.85, wspace=0.15)
     return _save(fig, out_dir, name)
 
 

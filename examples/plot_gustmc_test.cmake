@@ -1,6 +1,8 @@
 # CTest example.plot_gustmc: makes two small analysed ensembles (von Karman SoS and Dryden exact
 # filter) with the gustmc binary, draws every figure of examples/plot_gustmc.py from them and
-# checks that each PNG is a non-empty PNG; also checks the script's clear errors for a file
+# checks that each PNG is a non-empty PNG and that the datasets of the current /analysis layout
+# reached them (psd_expected, rate_sos_per_ft, the loads output pitch_rate, psd_n0_sampled_per_s:
+# the script prints what it draws); also checks the script's clear errors for a file
 # without /analysis and for a file that is not HDF5. Prints "SKIP:" (the test's
 # SKIP_REGULAR_EXPRESSION) when no python3 with numpy, h5py and matplotlib is found.
 #   cmake -DGUSTMC=<gustmc binary> -DSCRIPT=<plot_gustmc.py> -DWORK=<scratch dir>
@@ -93,6 +95,22 @@ foreach(png fig1_6_spectra fig5_histories fig7_sample_hold fig2_4_beal_tradeoff 
   endif()
 endforeach()
 
+# The datasets of the current /analysis layout reach the figures (the script prints what it draws):
+# the chi-square band around psd_expected for the Gaussian (Dryden) file and none for the SoS line
+# spectrum; MC / gustmc's SoS prediction (rate_sos_per_ft) at 0 sigma for the SoS file; the loads
+# outputs delta_nz and pitch_rate with the PSD method's sampled-at-dt N0.
+set(expect
+    "psd_dryden.png: bins inside the 99 % [^:]*psd_expected: u [0-9.]+ %"
+    "psd_vk.png: no [^\n]*SoS line spectrum"
+    "u [|] [^|\n]*sos-rotation K = 100 [|] 0 [^|\n]* [|] [0-9]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+"
+    "dryden.h5 delta_nz [[]g[]]: sigma [^\n]*sampled [0-9.]+/s"
+    "vk.h5 pitch_rate [[]rad/s[]]: sigma")
+foreach(re IN LISTS expect)
+  if(NOT last_output MATCHES "${re}")
+    message(FATAL_ERROR "plot_gustmc.py output lacks /${re}/:\n${last_output}")
+  endif()
+endforeach()
+
 # The clear errors: exit status 2 and a message that says what to do.
 execute_process(COMMAND "${python}" "${SCRIPT}" bare.h5 --out figs2 WORKING_DIRECTORY "${WORK}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -104,4 +122,4 @@ execute_process(COMMAND "${python}" "${SCRIPT}" beal.txt --out figs2 WORKING_DIR
 if(NOT rc EQUAL 2 OR NOT err MATCHES "cannot be opened as an HDF5 file")
   message(FATAL_ERROR "non-HDF5 file: expected exit 2 and the message, got ${rc}:\n${out}${err}")
 endif()
-message(STATUS "plot_gustmc: 8 figures drawn, both error messages checked")
+message(STATUS "plot_gustmc: 8 figures drawn, psd_expected / rate_sos_per_ft / pitch_rate / sampled N0 used, both error messages checked")

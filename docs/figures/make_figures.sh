@@ -2,7 +2,7 @@
 # Regenerates the README figures in docs/figures/ (run from the repository root):
 #   B=build/release docs/figures/make_figures.sh
 # needs a build with the gustmc and beal_tradeoff targets (B), /usr/bin/python3 with numpy, h5py
-# and matplotlib (.ci/setup.sh), ~3.8 GB of scratch space in W, and about 3 minutes on 2 cores.
+# and matplotlib (.ci/setup.sh), ~3.8 GB of scratch space in W, and about 2 minutes on 2 cores.
 set -euo pipefail
 B=${B:-build/release}
 W=${W:-/tmp/gustmc_figures}
@@ -26,5 +26,8 @@ for f in vk dryden vk_k16; do
   $G analyze "$W/$f.h5" --set analysis.welch_segment=16384 > "$W/$f.analysis.txt"
 done
 taskset -c 0 "$B/bench/beal_tradeoff" 15 5 > "$W/beal_tradeoff.txt"
+cp "$W/beal_tradeoff.txt" docs/figures/beal_tradeoff.txt  # what fig2_4 was drawn from
+# the numbers the figures show (bins inside the chi-square band, Monte Carlo / prediction ratios,
+# the PSD method vs Monte Carlo for every loads output) go to plot_gustmc.txt beside them
 "$PY" examples/plot_gustmc.py "$W/vk.h5" "$W/dryden.h5" "$W/vk_k16.h5" --out docs/figures \
-      --beal-csv "$W/beal_tradeoff.txt" --exceedance-components u,w
+      --beal-csv "$W/beal_tradeoff.txt" --exceedance-components u,w | tee docs/figures/plot_gustmc.txt
