@@ -3,7 +3,7 @@
 // output.store = statistics (every statistic of /analysis computed on the generating threads, the
 // file a few MB). items_per_second = gust samples (realization x sample x component); the ratio
 // of the two in one run is the cost of the analysis. Also the analysis alone over blocks already
-// in memory (what `gustmc analyze` does after reading).
+// in memory (what `gustmc analyze` does after reading), and its fixed set-up cost.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -77,8 +77,25 @@ void analysis_only(benchmark::State& st, bool loads) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
+// The fixed part of an analysis (spectral integrals, the SoS characteristic functions, the
+// comparisons): construction and results() over one group of 16 realizations.
+void analysis_setup(benchmark::State& st, bool loads) {
+  RunConfig c = config("sos-rotation", loads);
+  c.realizations = 16;
+  const auto gen = make_generator(c);
+  EnsembleBuffer buf(*gen, 16);
+  generate_parallel(*gen, c.seed, 0, 16, buf.view());
+  for (auto _ : st) {
+    EnsembleAnalysis a(c, gen->components(), gen->attributes(), make_loads_model(c));
+    a.write_block(0, 16, buf.view());
+    benchmark::DoNotOptimize(a.results());
+  }
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(analysis_setup, gusts, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_setup, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_rotation_loads, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();

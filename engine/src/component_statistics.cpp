@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "gustmc/error.hpp"
+#include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/kernels/group_statistics.hpp"
 
 namespace gustmc {
 namespace {
@@ -12,6 +14,7 @@ namespace {
 // Realizations per group: one batched FFT (WelchPsd::block_records) and, in float, one cache line
 // of every sample row.
 constexpr std::int64_t kGroup = std::int64_t(WelchPsd::block_records);
+static_assert(kGroup == kernels::statistics_group);
 
 }  // namespace
 
@@ -50,9 +53,8 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
   std::vector<double> bin_buf(bins * std::size_t(kGroup));
   std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
   // The comparisons of LevelCrossingCounter (float data against double levels), done in float:
-  // with yc the smallest float >= y, a < y <=> a < yc, b >= y <=> b >= yc, a > -y <=> a > -yc and
-  // b <= -y <=> b <= -yc, exactly (no float lies strictly between y and yc). Counts per record
-  // fit in 32 bits (records of at most 10^9 samples).
+  // with yc the smallest float >= y they are exactly equivalent (see group_statistics.hpp).
+  // Counts per record fit in 32 bits (records of at most 10^9 samples).
   std::vector<float> yc(L);
   for (std::size_t i = 0; i < L; ++i) {
     float f = static_cast<float>(levels[i]);
@@ -64,53 +66,27 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
   // numbers are the same whatever group, block or thread it is in. The loops run over whole groups
   // of kGroup lanes: blocks are padded to 16 realizations (EnsembleBuffer, the generators' lane
   // multiples), and the lanes past `end` are computed and dropped.
+  const kernels::CpuArch arch = kernels::default_cpu_arch();
   for (std::int64_t r0 = begin; r0 < end; r0 += kGroup) {
     const std::int64_t m = std::min(kGroup, end - r0);
-    double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
+    double s1[kGroup], s2[kGroup], s3[kGroup], s4[kGroup];
     float mx[kGroup], mn[kGroup];
-    for (std::int64_t g = 0; g < kGroup; ++g) mx[g] = mn[g] = base[r0 + g];
-    std::fill(up.begin(), up.end(), 0);
-    std::fill(down.begin(), down.end(), 0);
-    for (std::int64_t k = 0; k < n; ++k) {
-      const float* row = base + k * ld + r0;
-      for (std::int64_t g = 0; g < kGroup; ++g) {
-        const double v = row[g], v2 = v * v;
-        s1[g] += v;
-        s2[g] += v2;
-        s3[g] += v2 * v;
-        s4[g] += v2 * v2;
-        mx[g] = std::max(mx[g], row[g]);
-        mn[g] = std::min(mn[g], row[g]);
-      }
-      if (k + 1 == n) break;
-      const float* next = row + ld;
-      // up: x_k < y <= x_{k+1} at +y; down: x_k > -y >= x_{k+1} at -y (LevelCrossingCounter)
-      for (std::size_t i = 0; i < L; ++i) {
-        const float y = yc[i];
-        std::int32_t* u = up.data() + i * kGroup;
-        std::int32_t* d = down.data() + i * kGroup;
-        for (std::int64_t g = 0; g < kGroup; ++g) {
-          const float a = row[g], b = next[g];
-          u[g] += (a < y) & (b >= y);
-          d[g] += (a > -y) & (b <= -y);
-        }
-      }
-    }
     auto wants_acov = [&](std::int64_t r) {
       return lags && (opt_.acov_realizations == 0 || first_index + r < opt_.acov_realizations);
     };
-    if (wants_acov(r0)) {
-      std::fill(acc.begin(), acc.end(), 0.0);
-      for (std::int64_t k = 0; k < n; ++k) {
-        const float* row = base + k * ld + r0;
-        const std::int64_t lmax = std::min(lags, n - k);
-        for (std::int64_t l = 0; l < lmax; ++l) {
-          const float* other = row + l * ld;
-          double* a = acc.data() + l * kGroup;
-          for (std::int64_t g = 0; g < kGroup; ++g) a[g] += double(row[g]) * double(other[g]);
-        }
-      }
-    }
+    kernels::GroupStatisticsArgs g;
+    g.base = base + r0;
+    g.n = n;
+    g.ld = ld;
+    g.levels = yc.data();
+    g.n_levels = int(L);
+    g.s1 = s1, g.s2 = s2, g.s3 = s3, g.s4 = s4;
+    g.max = mx, g.min = mn;
+    g.up = up.data();
+    g.down = down.data();
+    g.lagged = wants_acov(r0) ? acc.data() : nullptr;
+    g.lags = lags;
+    kernels::group_statistics(arch, g);
     std::size_t segments = 0;
     if (do_psd) {
       std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
