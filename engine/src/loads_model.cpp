@@ -161,6 +161,7 @@ void run_loads_response_range(const LoadsModel& model, const BatchView<float>& g
     if (!gusts[g]) throw Error(Errc::invalid_input, "loads.inputs", "gust input not generated");
     in.push_back(gusts[g]);
   }
+  // state and scratch rows of ld doubles (the kernel's layout); only [r0, r1) is touched
   const std::int64_t ld = gusts.ld;
   std::vector<double> x(static_cast<std::size_t>(d.n_states * ld), 0.0), next(x.size());
   kernels::lti_response(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x.data(), next.data());
@@ -168,26 +169,14 @@ void run_loads_response_range(const LoadsModel& model, const BatchView<float>& g
 
 void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, std::int64_t count,
                         float* const* out) {
-  const DiscreteStateSpace& d = model.discrete;
-  const kernels::LtiMatrices mats{d.n_states,      d.n_inputs,  d.n_outputs, d.Phi.data(),
-                                  d.Gamma0.data(), d.Gamma1.data(), d.C.data(), d.D.data()};
-  std::vector<const float*> in;
-  for (Component g : model.inputs) {
+  for (Component g : model.inputs)
     if (!gusts[g]) throw Error(Errc::invalid_input, "loads.inputs", "gust input not generated");
-    in.push_back(gusts[g]);
-  }
-  const std::int64_t ld = gusts.ld;
   // Groups of 64 realizations: state and scratch of a group stay in L1 across the samples.
   constexpr std::int64_t group = 64;
   const std::int64_t groups = (count + group - 1) / group;
-  std::vector<double> x(static_cast<std::size_t>(d.n_states * ld), 0.0), next(x.size());
 #pragma omp parallel for schedule(static)
-  for (std::int64_t gi = 0; gi < groups; ++gi) {
-    const std::int64_t r0 = gi * group, r1 = std::min(count, r0 + group);
-    for (int i = 0; i < d.n_states; ++i)
-      std::fill(x.begin() + i * ld + r0, x.begin() + i * ld + r1, 0.0);
-    kernels::lti_response(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x.data(), next.data());
-  }
+  for (std::int64_t gi = 0; gi < groups; ++gi)
+    run_loads_response_range(model, gusts, gi * group, std::min(count, (gi + 1) * group), out);
 }
 
 }  // namespace gustmc
