@@ -37,37 +37,12 @@ constexpr const char* ported_methods =
 namespace cuda_detail {
 
 void sos_reinsch_forms(const SosPlan& p, std::vector<int>& low, std::vector<int>& plain) {
-  const int K = p.terms();
-  const int chunks = (K + kernels::sos_chunk_terms - 1) / kernels::sos_chunk_terms;
-  low.assign(static_cast<std::size_t>(chunks), 0);
-  plain.assign(static_cast<std::size_t>(chunks), 0);
-  const bool randomized = p.options().frequency_mode == FrequencyMode::randomized;
-  // fp64 needs no second coefficient word (its rounding is 2^-53)
-  const double split =
-      p.precision() == SosPrecision::float64 ? M_PI / 2 : kernels::sos_reinsch_split_theta;
-  for (int k = 0; k < K; ++k) {
-    const auto& seg = p.segmentation().segments[static_cast<std::size_t>(k)];
-    const double theta = seg.omega_centroid * p.dx_ft();
-    const double top = randomized ? seg.omega_hi * p.dx_ft() : theta;
-    const auto c = static_cast<std::size_t>(k / kernels::sos_chunk_terms);
-    if (theta <= M_PI / 2) ++low[c];
-    if (theta <= M_PI / 2 && top <= split) ++plain[c];
-  }
+  low = p.terms_low_per_chunk();
+  plain = p.terms_plain_per_chunk();
 }
 
 kernels::DrydenChannelCoeffs dryden_coefficients(const DrydenChannelPlan& ch) {
-  kernels::DrydenChannelCoeffs k;
-  const DiscreteSystem& s = ch.system;
-  k.states = s.states();
-  k.noises = s.noises();
-  for (int i = 0; i < k.states; ++i) {
-    for (int j = 0; j < k.states; ++j) k.phi[i][j] = static_cast<float>(s.Phi(i, j));
-    for (int j = 0; j < k.noises; ++j) k.gamma[i][j] = static_cast<float>(s.Gamma(i, j));
-    for (int j = 0; j <= i; ++j) k.init[i][j] = static_cast<float>(ch.init(i, j));
-    for (int r = 0; r < std::min(2, s.C.rows); ++r) k.out[r][i] = static_cast<float>(s.C(r, i));
-  }
-  k.component = ch.stream_component;
-  return k;
+  return dryden_channel_coefficients(ch);
 }
 
 }  // namespace cuda_detail

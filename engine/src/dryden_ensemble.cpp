@@ -46,23 +46,25 @@ DrydenEnsemble::DrydenEnsemble(const DrydenEnsembleConfig& cfg) {
   lanes_ = kernels::float_lanes(arch_);
   channels_ = plan_dryden_channels(model_, dx_ft_, kernels::dryden_max_lag);
 
-  for (const DrydenChannelPlan& ch : channels_) {
-    kernels::DrydenChannelCoeffs k;
-    const DiscreteSystem& s = ch.system;
-    k.states = s.states();
-    k.noises = s.noises();
-    if (!(k.states <= kernels::dryden_max_states && (k.noises == 1 || k.noises == k.states)) ||
-        (ch.rate_by_difference && k.noises != 1))  // the kernel's difference path has M = 1
-      throw Error(Errc::invalid_input, "generator.filter", "internal: unsupported filter order");
-    for (int i = 0; i < k.states; ++i) {
-      for (int j = 0; j < k.states; ++j) k.phi[i][j] = static_cast<float>(s.Phi(i, j));
-      for (int j = 0; j < k.noises; ++j) k.gamma[i][j] = static_cast<float>(s.Gamma(i, j));
-      for (int j = 0; j <= i; ++j) k.init[i][j] = static_cast<float>(ch.init(i, j));
-      for (int r = 0; r < std::min(2, s.C.rows); ++r) k.out[r][i] = static_cast<float>(s.C(r, i));
-    }
-    k.component = ch.stream_component;
-    coeffs_.push_back(k);
+  for (const DrydenChannelPlan& ch : channels_) coeffs_.push_back(dryden_channel_coefficients(ch));
+}
+
+kernels::DrydenChannelCoeffs dryden_channel_coefficients(const DrydenChannelPlan& ch) {
+  kernels::DrydenChannelCoeffs k;
+  const DiscreteSystem& s = ch.system;
+  k.states = s.states();
+  k.noises = s.noises();
+  if (!(k.states <= kernels::dryden_max_states && (k.noises == 1 || k.noises == k.states)) ||
+      (ch.rate_by_difference && k.noises != 1))  // the kernel's difference path has M = 1
+    throw Error(Errc::invalid_input, "generator.filter", "internal: unsupported filter order");
+  for (int i = 0; i < k.states; ++i) {
+    for (int j = 0; j < k.states; ++j) k.phi[i][j] = static_cast<float>(s.Phi(i, j));
+    for (int j = 0; j < k.noises; ++j) k.gamma[i][j] = static_cast<float>(s.Gamma(i, j));
+    for (int j = 0; j <= i; ++j) k.init[i][j] = static_cast<float>(ch.init(i, j));
+    for (int r = 0; r < std::min(2, s.C.rows); ++r) k.out[r][i] = static_cast<float>(s.C(r, i));
   }
+  k.component = ch.stream_component;
+  return k;
 }
 
 std::string DrydenEnsemble::method() const {

@@ -35,6 +35,10 @@ struct DrydenEnsembleConfig {
 /// The accepted filter names: {"beal", "exact", "vk-rational"}.
 std::vector<std::string> dryden_filter_names();
 
+/// The float coefficients the Dryden kernel body runs on (CPU lanes and CUDA threads alike) for one
+/// channel plan; throws Error(invalid_input, "generator.filter") for an order the body lacks.
+kernels::DrydenChannelCoeffs dryden_channel_coefficients(const DrydenChannelPlan& channel);
+
 class DrydenEnsemble : public EnsembleGenerator {
  public:
   explicit DrydenEnsemble(const DrydenEnsembleConfig& config);

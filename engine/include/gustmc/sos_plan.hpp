@@ -77,6 +77,10 @@ class SosPlan {
   std::int64_t samples() const noexcept { return opt_.n_samples; }
   double dx_ft() const noexcept { return opt_.dx_ft; }
   int anchor_interval() const noexcept { return anchor_; }  ///< effective M (0: no anchoring)
+  /// reinsch: per chunk of sos_chunk_terms terms, how many have theta <= pi/2 (the standard form)
+  /// and, of those, how many carry a one-word coefficient (the CPU and CUDA launchers use both).
+  const std::vector<int>& terms_low_per_chunk() const noexcept { return terms_low_per_chunk_; }
+  const std::vector<int>& terms_plain_per_chunk() const noexcept { return terms_plain_per_chunk_; }
   /// Realizations per block; count is padded up to it and ld must be a multiple of it.
   int lane_multiple() const noexcept { return lanes_; }
   kernels::CpuArch arch() const noexcept { return arch_; }
