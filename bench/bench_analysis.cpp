@@ -64,6 +64,18 @@ void in_situ(benchmark::State& st, const std::string& method, bool loads) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
+// The exceedance study of the issue (10^5 realizations x 10^6 samples): moments, crossings and
+// maxima only (analysis.welch_segment = -1, analysis.max_lag = 0).
+void in_situ_exceedance(benchmark::State& st, const std::string& method) {
+  RunConfig c = config(method, false);
+  c.analysis.welch_segment = 0;
+  c.analysis.max_lag = 0;
+  const auto gen = make_generator(c);
+  for (auto _ : st) run_with_analysis(c, *gen);
+  std::filesystem::remove(c.output.path);
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
 void analysis_only(benchmark::State& st, bool loads) {
   const RunConfig c = config("sos-rotation", loads);
   const auto gen = make_generator(c);
@@ -98,6 +110,7 @@ BENCHMARK_CAPTURE(analysis_setup, gusts, false)->Unit(benchmark::kMillisecond)->
 BENCHMARK_CAPTURE(analysis_setup, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_exceedance, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_rotation_loads, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();

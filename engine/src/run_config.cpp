@@ -120,7 +120,7 @@ const std::vector<ConfigKey> kKeys = {
      "exceedance levels in multiples of each channel's target sigma, each 0 ... 20"},
     {"analysis.welch_segment", K::integer, "0",
      "Welch PSD segment [samples], even, 8 ... samples (Hann window, 50 % overlap); 0 = 1024 or "
-     "the longest power of two the record holds"},
+     "the longest power of two the record holds; -1 = no PSD"},
     {"analysis.max_lag", K::integer, "-1",
      "autocovariance lags [samples], 0 ... samples - 1; -1 = min(256, samples - 1)"},
     {"analysis.acov_realizations", K::integer, "16",
@@ -636,7 +636,9 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   for (double y : an.levels_sigma)
     require(std::isfinite(y) && y >= 0 && y <= 20, "analysis.levels_sigma", y, "[0, 20] sigma");
   an.welch_segment = r.integer("analysis.welch_segment");
-  if (an.welch_segment == 0) {  // auto: 1024, or for short records the longest power of two
+  if (an.welch_segment == -1) {
+    an.welch_segment = 0;  // no PSD
+  } else if (an.welch_segment == 0) {  // auto: 1024, or for short records the longest power of two
     an.welch_segment = 1024;
     while (an.welch_segment > c.samples) an.welch_segment /= 2;
     if (an.welch_segment < 8) an.welch_segment = 0;  // no PSD

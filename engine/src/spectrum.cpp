@@ -10,7 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <numbers>
+#include <tuple>
 
 #include "gustmc/error.hpp"
 
@@ -352,6 +355,20 @@ double ComponentSpectrum::first_moment(double lo, double hi) const {
 
 void ComponentSpectrum::build_quadrature_table() {
   using boost::math::quadrature::gauss_kronrod;
+  // The table is a pure function of (shape, sigma, L, a/L, b): built once per process for each,
+  // since plans, targets and the analysis all make the same q, r spectra (~10^5 quadrature nodes).
+  using Key = std::tuple<int, double, double, double, double>;
+  static std::mutex cache_mutex;
+  static std::map<Key, std::pair<std::shared_ptr<const QuadratureTable>, double>> cache;
+  const Key key{static_cast<int>(shape_), sigma_, L_, a_over_L_, wingspan_};
+  {
+    std::lock_guard lock(cache_mutex);
+    if (auto it = cache.find(key); it != cache.end()) {
+      table_ = it->second.first;
+      variance_ = it->second.second;
+      return;
+    }
+  }
   auto t = std::make_shared<QuadratureTable>();
   const double w0 = 1e-6 / std::max(L_, wingspan_);
   const double w1 = 1e6 / std::min(L_, wingspan_);
@@ -372,6 +389,9 @@ void ComponentSpectrum::build_quadrature_table() {
   t->tail_power = integrate(phi, prev, inf, L_);
   variance_ = F + t->tail_power;
   table_ = std::move(t);
+  std::lock_guard lock(cache_mutex);
+  if (cache.size() > 64) cache.clear();  // bounded: a process rarely sees more than a few
+  cache.emplace(key, std::make_pair(table_, variance_));
 }
 
 double ComponentSpectrum::table_integral(double omega, bool moment) const {
