@@ -71,6 +71,13 @@ void write_channel(hid_t group, const ChannelResult& c, double airspeed_fps) {
   vec("down", c.down);
   vec("rate_up_per_ft", c.rate_up_per_ft);
   vec("rate_down_per_ft", c.rate_down_per_ft);
+  auto per_s = [&](const std::vector<double>& v) {
+    std::vector<double> o(v);
+    for (double& x : o) x *= airspeed_fps;  // per ft of path x ft/s = per s of flight
+    return o;
+  };
+  vec("rate_up_per_s", per_s(c.rate_up_per_ft));
+  vec("rate_down_per_s", per_s(c.rate_down_per_ft));
   vec("rate_ci_lo_per_ft", c.rate_ci_lo_per_ft);
   vec("rate_ci_hi_per_ft", c.rate_ci_hi_per_ft);
   vec("up_count_se", c.up_count_se);

@@ -17,7 +17,7 @@
 //     datasets: realization_sigma [R]; omega_rad_per_ft, psd_hat, psd_target (the sampled
 //               sequence's spectrum), psd_expected (the Welch estimate's expectation), psd_dof
 //               [bins]; lag_ft, acov_hat, acov_target [lags]; level, up, down, rate_up_per_ft,
-//               rate_down_per_ft, rate_ci_lo_per_ft, rate_ci_hi_per_ft (95 %, from the
+//               rate_down_per_ft, rate_up_per_s, rate_down_per_s, rate_ci_lo_per_ft, rate_ci_hi_per_ft (95 %, from the
 //               between-record variance of the counts), up_count_se, down_count_se,
 //               rate_rice_per_ft, rate_discrete_per_ft, p_exceed_hat, p_exceed_pred, p_exceed_flight,
 //               [sos_rate_error, rate_sos_per_ft] [levels]; record_max, record_min [R]
