@@ -17,118 +17,27 @@
 #include <thread>
 
 #include "gustmc/error.hpp"
+#include "hdf5_support.hpp"
 
 namespace gustmc {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// Owns one hid_t and closes it with the matching H5*close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer close) : id_(id), close_(close) {}
-  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = H5I_INVALID_HID; }
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_, close_ = o.close_;
-      o.id_ = H5I_INVALID_HID;
-    }
-    return *this;
-  }
-  ~Handle() { reset(); }
-  hid_t get() const noexcept { return id_; }
-  bool valid() const noexcept { return id_ >= 0; }
-  /// Closes now and reports whether the close succeeded (a file close flushes).
-  bool close() {
-    if (id_ < 0) return true;
-    const herr_t rc = close_(id_);
-    id_ = H5I_INVALID_HID;
-    return rc >= 0;
-  }
-  void reset() noexcept {
-    if (id_ >= 0) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
+using h5::Handle;
 
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer close_ = nullptr;
-};
-
+// The shared helpers (hdf5_support.hpp), every failure naming output.path.
 [[noreturn]] void fail(const std::string& what, int saved_errno = 0) {
-  std::string msg = what;
-  if (saved_errno) msg += ": " + std::string(std::strerror(saved_errno));
-  throw Error(Errc::io, "output.path", msg);
+  h5::fail("output.path", what, saved_errno);
 }
-
 Handle checked(hid_t id, Handle::Closer close, const std::string& what) {
-  if (id < 0) fail(what, errno);
-  return Handle(id, close);
+  return h5::checked(id, close, "output.path", what);
 }
-
-void check(herr_t rc, const std::string& what) {
-  if (rc < 0) fail(what, errno);
-}
-
-Handle string_type() {
-  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t.get(), H5T_VARIABLE);
-  H5Tset_cset(t.get(), H5T_CSET_UTF8);
-  return t;
-}
-
-template <class T>
-void write_scalar(hid_t obj, const std::string& name, hid_t type, const T* value) {
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle attr = checked(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                        H5Aclose, "cannot create attribute '" + name + "'");
-  check(H5Awrite(attr.get(), type, value), "cannot write attribute '" + name + "'");
-}
-
+void check(herr_t rc, const std::string& what) { h5::check(rc, "output.path", what); }
 void write_attribute(hid_t obj, const Attribute& a, bool vectors_as_datasets) {
-  if (auto* d = std::get_if<double>(&a.value)) {
-    write_scalar(obj, a.name, H5T_NATIVE_DOUBLE, d);
-  } else if (auto* i = std::get_if<std::int64_t>(&a.value)) {
-    write_scalar(obj, a.name, H5T_NATIVE_INT64, i);
-  } else if (auto* s = std::get_if<std::string>(&a.value)) {
-    Handle t = string_type();
-    const char* p = s->c_str();
-    write_scalar(obj, a.name, t.get(), &p);
-  } else {
-    const auto& v = std::get<std::vector<double>>(a.value);
-    const hsize_t n = v.size();
-    Handle space(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose);
-    if (vectors_as_datasets && v.size() > kMaxVectorAttribute) {
-      Handle ds = checked(H5Dcreate2(obj, a.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                                     H5P_DEFAULT, H5P_DEFAULT),
-                          H5Dclose, "cannot create dataset '" + a.name + "'");
-      check(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
-            "cannot write dataset '" + a.name + "'");
-    } else {
-      if (H5Aexists(obj, a.name.c_str()) > 0) H5Adelete(obj, a.name.c_str());
-      Handle attr = checked(H5Acreate2(obj, a.name.c_str(), H5T_IEEE_F64LE, space.get(),
-                                       H5P_DEFAULT, H5P_DEFAULT),
-                            H5Aclose, "cannot create attribute '" + a.name + "'");
-      if (n) check(H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, v.data()), "cannot write '" + a.name + "'");
-    }
-  }
+  h5::write_attribute(obj, a, vectors_as_datasets, kMaxVectorAttribute, "output.path");
 }
-
-/// One clear message per failure: the HDF5 error stack is not printed, errno is reported. And no
-/// atexit clean-up: after a failed H5Fclose (disk full) HDF5 1.10's library termination
-/// dereferences the half-closed file and crashes; every handle is closed explicitly instead.
-void quiet_hdf5() {
-  static const bool once = [] {
-    H5dont_atexit();  // fails harmlessly when the library is already initialized
-    return true;
-  }();
-  (void)once;
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-}
+void quiet_hdf5() { h5::quiet(); }
 
 std::string utc_now() {
   char buf[32];
@@ -639,7 +548,7 @@ std::int64_t check_ensemble_file(const std::string& path) {
   if (H5Aexists(file.get(), "format") <= 0 || H5Aexists(file.get(), "format_version") <= 0)
     throw bad();
   Handle fa(H5Aopen(file.get(), "format", H5P_DEFAULT), H5Aclose);
-  Handle t = string_type();
+  Handle t = h5::string_type();
   char* s = nullptr;
   if (H5Aread(fa.get(), t.get(), &s) < 0 || !s) throw bad();
   const std::string format = s;
