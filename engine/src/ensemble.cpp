@@ -85,13 +85,11 @@ bool have_avx512f() {
 #define GUSTMC_TRANSPOSE_AVX512 1
 /// 16 realizations x 16 samples in registers: samples [n, n + 16) of realizations r0 .. r0 + 15
 /// to dst[j] + n. maskz forms: the plain ones pass an undefined vector that GCC 12 warns about.
-__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
-                                                             std::int64_t N, float* const* dst) {
+/// t[i] (row i, 16 lanes) -> t[j] (column j): the unpack / shuffle network of a 16 x 16 float
+/// transpose, used by the plain copy and by the fused moments pass.
+__attribute__((target("avx512f"))) inline void transpose16_in_registers(__m512 (&t)[16]) {
   const __mmask16 all = 0xFFFF;
-  std::int64_t n = 0;
-  for (; n + 16 <= N; n += 16) {
-    __m512 t[16], u[16];
-    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
+  __m512 u[16];
     for (int i = 0; i < 8; ++i) {
       u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
       u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
@@ -114,6 +112,15 @@ __attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std
       t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
       t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
     }
+}
+
+__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
+                                                             std::int64_t N, float* const* dst) {
+  std::int64_t n = 0;
+  for (; n + 16 <= N; n += 16) {
+    __m512 t[16];
+    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
+    transpose16_in_registers(t);
     for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
   }
   for (; n < N; ++n)
@@ -158,7 +165,6 @@ void copy_rows_portable(const float* src, std::int64_t ld, std::int64_t N, std::
 __attribute__((target("avx512f"))) void moments_rows_avx512(const float* x, std::int64_t ld,
                                                               std::int64_t N, float* const* dst,
                                                               double* sum1, double* sum2) {
-  const __mmask16 all = 0xFFFF;
   __m512d a0 = _mm512_setzero_pd(), a1 = _mm512_setzero_pd();
   __m512d b0 = _mm512_setzero_pd(), b1 = _mm512_setzero_pd();
 #define GUSTMC_ACCUMULATE16(p)                                           \
@@ -172,33 +178,12 @@ __attribute__((target("avx512f"))) void moments_rows_avx512(const float* x, std:
   } while (false)
   std::int64_t n = 0;
   for (; n + 16 <= N; n += 16) {
-    __m512 t[16], u[16];
+    __m512 t[16];
     for (int i = 0; i < 16; ++i) {
       t[i] = _mm512_loadu_ps(x + (n + i) * ld);
       GUSTMC_ACCUMULATE16(x + (n + i) * ld);  // the line just loaded: L1
     }
-    for (int i = 0; i < 8; ++i) {
-      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
-      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-    }
-    for (int i = 0; i < 4; ++i) {
-      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
-      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
-      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
-      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
-      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
-      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
-      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
-    }
+    transpose16_in_registers(t);
     for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
   }
   for (; n < N; ++n) {
