@@ -42,7 +42,7 @@ TEST(CliRun, PrintDefaultIsAConfigurationFile) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.output.find("[turbulence]"), std::string::npos);
   EXPECT_NE(r.output.find("realizations = 1000"), std::string::npos);
-  EXPECT_NE(r.output.find("method = \"sos-rotation\""), std::string::npos);
+  EXPECT_NE(r.output.find("method = \"sos-reinsch\""), std::string::npos);
   // It is accepted back as a file.
   { std::ofstream(cli.logs / "default.toml") << r.output; }
   const CommandResult again =

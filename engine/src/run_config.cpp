@@ -48,9 +48,10 @@ const std::vector<ConfigKey> kKeys = {
     {"turbulence.sigma_mps", K::number, "", "sigma_w directly [m/s], > 0"},
     {"turbulence.w20_kt", K::number, "", "wind speed at 20 ft [kt] (low-altitude intensity)"},
 
-    {"generator.method", K::string, "\"sos-rotation\"",
-     "sos-exact-libm | sos-exact-simd | sos-beal | sos-rotation | ... | dryden-beal | "
-     "dryden-exact | vk-rational (gustmc run --list-methods)"},
+    {"generator.method", K::string, "\"sos-reinsch\"",
+     "sos-reinsch (Reinsch's recurrence, the fastest) | sos-rotation | sos-exact-simd | "
+     "sos-exact-libm | sos-beal | ... | dryden-beal | dryden-exact | vk-rational (gustmc run "
+     "--list-methods)"},
     {"generator.fraction", K::number, "0.01",
      "SoS power fraction per term f (Beal Eq. 9), 1/f an integer, 1e-6 ... 0.5"},
     {"generator.terms", K::integer, "0", "SoS terms K; 0 = from fraction"},

@@ -66,7 +66,7 @@ enum class Compression { none, deflate };
 
 /// Parameters of the generator plans. Which apply depends on `method` (see ensemble_config.hpp).
 struct GeneratorSettings {
-  std::string method = "sos-rotation";
+  std::string method = "sos-reinsch";
   double fraction = 0.01;            ///< SoS power fraction per term f (Beal Eq. 9); 1/f integer
   std::int64_t terms = 0;            ///< SoS term count K; 0 = from fraction (K = 1/f - drop)
   TailPolicy tail = TailPolicy::upper_bound;
