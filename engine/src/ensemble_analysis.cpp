@@ -536,8 +536,11 @@ AnalysisResults EnsembleAnalysis::results() const {
       r.p_exceed_pred.push_back(1.0 - std::exp(-p_int / dx * record_ft));
       r.p_exceed_flight.push_back(1.0 - std::exp(-p_int / dx * res.flight_length_ft));
       if (m.sos_terms > 0 && m.sos_amplitude > 0 && !m.sos_omega.empty()) {
-        if (k == 0) {
-          const double gauss = std::sqrt(m.m2_band) * std::sqrt(2.0 / kPi);
+        if (k == 0) {  // against a Gaussian derivative of the same variance, sum A^2 Omega_k^2 / 2
+          // (the segment centroids: exact for fixed frequencies, the segments' mean for randomized)
+          double m2_lines = 0;
+          for (double w : m.sos_omega) m2_lines += 0.5 * m.sos_amplitude * m.sos_amplitude * w * w;
+          const double gauss = std::sqrt(m2_lines) * std::sqrt(2.0 / kPi);
           r.sos_derivative_ratio = sos_abs_derivative(m.sos_amplitude, m.sos_omega) / gauss;
         }
         const double h = y / sig;
