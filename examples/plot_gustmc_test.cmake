@@ -102,7 +102,7 @@ endforeach()
 set(expect
     "psd_dryden.png: bins inside the 99 % [^:]*psd_expected: u [0-9.]+ %"
     "psd_vk.png: no [^\n]*SoS line spectrum"
-    "u [|] [^|\n]*sos-rotation K = 100 [|] 0 [^|\n]* [|] [0-9]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+"
+    "u [|] [^|\n]*sos-[a-z-]+ K = 100 [|] 0 [^|\n]* [|] [0-9]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+"
     "dryden.h5 delta_nz [[]g[]]: sigma [^\n]*sampled [0-9.]+/s"
     "vk.h5 pitch_rate [[]rad/s[]]: sigma")
 foreach(re IN LISTS expect)

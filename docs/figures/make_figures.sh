@@ -11,10 +11,11 @@ G=$B/gustmc
 mkdir -p "$W"
 common=(--set run.realizations=2000 --set run.length_ft=100000 --set run.threads=2
         --set output.fsync=false --force)
-# von Karman with the default method (sos-rotation, K = 100 equal-power terms): MIL-F-8785C
+# von Karman, sos-rotation (the default method when these were drawn; sos-reinsch, the default
+# now, makes the same process to 2e-6 A), K = 100 equal-power terms: MIL-F-8785C
 # moderate (probability of exceedance 1e-3) at 5,000 ft, V = 500 ft/s, Dx = 4 ft, all six
 # components and the example-747 loads model (all defaults of gustmc run)
-$G run "${common[@]}" -o "$W/vk.h5"
+$G run "${common[@]}" --set generator.method=sos-rotation -o "$W/vk.h5"
 # Dryden with the exact discrete filter; p, q, r by their own filters (no tail arms needed)
 $G run "${common[@]}" --set turbulence.model=dryden --set generator.method=dryden-exact \
        --set generator.rate_method=filter -o "$W/dryden.h5"
