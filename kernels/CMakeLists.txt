@@ -20,6 +20,7 @@ target_link_libraries(gustmc_kernels PUBLIC xsimd Random123::Random123 OpenMP::O
 
 # The statistics accumulate sums that must not depend on the arch: no FMA contraction there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/group_statistics_arch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/realization_rows_arch.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 foreach(arch IN LISTS GUSTMC_CPU_ARCHS)
   if(NOT DEFINED GUSTMC_ARCH_FLAGS_${arch})

@@ -13,14 +13,10 @@
 #include <numeric>
 #include <thread>
 #include <time.h>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#elif defined(__SSE2__)
-#include <emmintrin.h>
-#include <xmmintrin.h>
-#endif
 
 #include "gustmc/error.hpp"
+#include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/kernels/realization_rows.hpp"
 
 namespace gustmc {
 namespace {
@@ -42,185 +38,11 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GUSTMC_MOMENTS_AVX512 1
-/// 16 realizations per zmm pair, sums in registers. Adds and multiplies stay separate (no FMA),
-/// so the bits equal those of the portable loop below: only the speed depends on the CPU.
-/// (A per-arch function in an engine TU by target attribute, because this hot loop runs on the
-/// engine's threads between kernel calls.)
-__attribute__((target("avx512f"))) void moments_avx512(const float* x, std::int64_t ld,
-                                                         std::int64_t n_samples, std::int64_t r0,
-                                                         std::int64_t groups, double* sum1,
-                                                         double* sum2) {
-  for (std::int64_t gi = 0; gi < groups; ++gi) {
-    const float* p = x + r0 + 16 * gi;
-    __m512d a0 = _mm512_setzero_pd(), a1 = _mm512_setzero_pd();
-    __m512d b0 = _mm512_setzero_pd(), b1 = _mm512_setzero_pd();
-    for (std::int64_t n = 0; n < n_samples; ++n) {
-      // Two 8-float loads and maskz conversions: the plain forms and the 512 -> 256 extraction
-      // pass an undefined vector that GCC 12 warns about.
-      const __m512d lo = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p + n * ld));
-      const __m512d hi = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p + n * ld + 8));
-      a0 = _mm512_add_pd(a0, lo);
-      a1 = _mm512_add_pd(a1, hi);
-      b0 = _mm512_add_pd(b0, _mm512_mul_pd(lo, lo));
-      b1 = _mm512_add_pd(b1, _mm512_mul_pd(hi, hi));
-    }
-    double* s1 = sum1 + r0 + 16 * gi;
-    double* s2 = sum2 + r0 + 16 * gi;
-    _mm512_storeu_pd(s1, a0);
-    _mm512_storeu_pd(s1 + 8, a1);
-    _mm512_storeu_pd(s2, b0);
-    _mm512_storeu_pd(s2 + 8, b1);
-  }
-}
-
-bool have_avx512f() {
-  static const bool yes = __builtin_cpu_supports("avx512f");
-  return yes;
-}
-#endif
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GUSTMC_TRANSPOSE_AVX512 1
-/// 16 realizations x 16 samples in registers: samples [n, n + 16) of realizations r0 .. r0 + 15
-/// to dst[j] + n. maskz forms: the plain ones pass an undefined vector that GCC 12 warns about.
-/// t[i] (row i, 16 lanes) -> t[j] (column j): the unpack / shuffle network of a 16 x 16 float
-/// transpose, used by the plain copy and by the fused moments pass.
-__attribute__((target("avx512f"))) inline void transpose16_in_registers(__m512 (&t)[16]) {
-  const __mmask16 all = 0xFFFF;
-  __m512 u[16];
-    for (int i = 0; i < 8; ++i) {
-      u[2 * i] = _mm512_maskz_unpacklo_ps(all, t[2 * i], t[2 * i + 1]);
-      u[2 * i + 1] = _mm512_maskz_unpackhi_ps(all, t[2 * i], t[2 * i + 1]);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[4 * i] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 1] = _mm512_maskz_shuffle_ps(all, u[4 * i], u[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-      t[4 * i + 2] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-      t[4 * i + 3] = _mm512_maskz_shuffle_ps(all, u[4 * i + 1], u[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-    }
-    for (int i = 0; i < 4; ++i) {
-      u[i] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0x88);
-      u[i + 4] = _mm512_maskz_shuffle_f32x4(all, t[i], t[i + 4], 0xdd);
-      u[i + 8] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0x88);
-      u[i + 12] = _mm512_maskz_shuffle_f32x4(all, t[i + 8], t[i + 12], 0xdd);
-    }
-    for (int i = 0; i < 4; ++i) {
-      t[i] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0x88);
-      t[i + 8] = _mm512_maskz_shuffle_f32x4(all, u[i], u[i + 8], 0xdd);
-      t[i + 4] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0x88);
-      t[i + 12] = _mm512_maskz_shuffle_f32x4(all, u[i + 4], u[i + 12], 0xdd);
-    }
-}
-
-__attribute__((target("avx512f"))) void transpose16_avx512(const float* src, std::int64_t ld,
-                                                             std::int64_t N, float* const* dst) {
-  std::int64_t n = 0;
-  for (; n + 16 <= N; n += 16) {
-    __m512 t[16];
-    for (int i = 0; i < 16; ++i) t[i] = _mm512_loadu_ps(src + (n + i) * ld);
-    transpose16_in_registers(t);
-    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
-  }
-  for (; n < N; ++n)
-    for (int j = 0; j < 16; ++j) dst[j][n] = src[n * ld + j];
-}
-
-#endif
-
-/// [sample][ld] -> [realization][sample] for realizations [r0, r0 + rows) of `src` (rows <= 16),
-/// row i going to dst[i][0 .. N). 4 x 4 SSE2 transposes: each source line (16 realizations, one
-/// cache line) is read once and every destination row is written sequentially.
-void copy_rows_portable(const float* src, std::int64_t ld, std::int64_t N, std::int64_t r0,
-                        std::int64_t rows, float* const* dst) {
-  std::int64_t n = 0;
-#if defined(__SSE2__)
-  const std::int64_t quads = rows / 4 * 4;
-  if (quads > 0)
-    for (; n + 4 <= N; n += 4) {
-      const float* s0 = src + n * ld + r0;
-      for (std::int64_t i = 0; i < quads; i += 4) {
-        __m128 a0 = _mm_loadu_ps(s0 + i), a1 = _mm_loadu_ps(s0 + ld + i);
-        __m128 a2 = _mm_loadu_ps(s0 + 2 * ld + i), a3 = _mm_loadu_ps(s0 + 3 * ld + i);
-        _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
-        _mm_storeu_ps(dst[i] + n, a0);
-        _mm_storeu_ps(dst[i + 1] + n, a1);
-        _mm_storeu_ps(dst[i + 2] + n, a2);
-        _mm_storeu_ps(dst[i + 3] + n, a3);
-      }
-      for (std::int64_t i = quads; i < rows; ++i)
-        for (std::int64_t k = 0; k < 4; ++k) dst[i][n + k] = s0[k * ld + i];
-    }
-#endif
-  for (; n < N; ++n)
-    for (std::int64_t i = 0; i < rows; ++i) dst[i][n] = src[n * ld + r0 + i];
-}
-
-
-#ifdef GUSTMC_MOMENTS_AVX512
-/// The fused pass over 16 realizations of one component: per 16 x 16 tile, the per-realization
-/// sums (in sample order, adds and multiplies separate: the bits of realization_moments) and the
-/// transposed copy to dst[j]. sum1/sum2 receive 16 values.
-__attribute__((target("avx512f"))) void moments_rows_avx512(const float* x, std::int64_t ld,
-                                                              std::int64_t N, float* const* dst,
-                                                              double* sum1, double* sum2) {
-  __m512d a0 = _mm512_setzero_pd(), a1 = _mm512_setzero_pd();
-  __m512d b0 = _mm512_setzero_pd(), b1 = _mm512_setzero_pd();
-#define GUSTMC_ACCUMULATE16(p)                                           \
-  do {                                                                    \
-    const __m512d lo = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p));     \
-    const __m512d hi = _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps((p) + 8)); \
-    a0 = _mm512_add_pd(a0, lo);                                           \
-    a1 = _mm512_add_pd(a1, hi);                                           \
-    b0 = _mm512_add_pd(b0, _mm512_mul_pd(lo, lo));                        \
-    b1 = _mm512_add_pd(b1, _mm512_mul_pd(hi, hi));                        \
-  } while (false)
-  std::int64_t n = 0;
-  for (; n + 16 <= N; n += 16) {
-    __m512 t[16];
-    for (int i = 0; i < 16; ++i) {
-      t[i] = _mm512_loadu_ps(x + (n + i) * ld);
-      GUSTMC_ACCUMULATE16(x + (n + i) * ld);  // the line just loaded: L1
-    }
-    transpose16_in_registers(t);
-    for (int j = 0; j < 16; ++j) _mm512_storeu_ps(dst[j] + n, t[j]);
-  }
-  for (; n < N; ++n) {
-    GUSTMC_ACCUMULATE16(x + n * ld);
-    for (int j = 0; j < 16; ++j) dst[j][n] = x[n * ld + j];
-  }
-  _mm512_storeu_pd(sum1, a0);
-  _mm512_storeu_pd(sum1 + 8, a1);
-  _mm512_storeu_pd(sum2, b0);
-  _mm512_storeu_pd(sum2 + 8, b1);
-}
-#undef GUSTMC_ACCUMULATE16
-#endif
-
 /// sum1[r] = sum over n of x[n][r], sum2[r] = sum of x^2 (float64, in sample order) for
 /// r in [r0, r1) (a granule, just generated).
 void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples, std::int64_t r0,
                          std::int64_t r1, double* sum1, double* sum2) {
-#ifdef GUSTMC_MOMENTS_AVX512
-  if (have_avx512f()) {
-    const std::int64_t groups = (r1 - r0) / 16;
-    moments_avx512(x, ld, n_samples, r0, groups, sum1, sum2);
-    r0 += 16 * groups;
-  }
-#endif
-  if (r0 >= r1) return;
-  // Portable: the sums of the granule stay in L1 and the loop over r vectorizes.
-  std::fill(sum1 + r0, sum1 + r1, 0.0);
-  std::fill(sum2 + r0, sum2 + r1, 0.0);
-  for (std::int64_t n = 0; n < n_samples; ++n) {
-    const float* row = x + n * ld;
-    for (std::int64_t r = r0; r < r1; ++r) {
-      const double v = row[r];
-      sum1[r] += v;
-      sum2[r] += v * v;
-    }
-  }
+  kernels::realization_sums(kernels::default_cpu_arch(), x, ld, n_samples, r0, r1, sum1, sum2);
 }
 
 /// The moments of realizations [r0, r1) of component c and, for those the sink gives a
@@ -242,21 +64,20 @@ void moments_and_rows(BlockSink& sink, std::int64_t row, const BatchView<float>&
       realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
       continue;
     }
-#ifdef GUSTMC_MOMENTS_AVX512
-    if (have_avx512f() && q0 + 16 <= view.ld) {
+    if (q0 + 16 <= view.ld) {  // the whole group is readable: one fused pass
       if (scratch.size() < static_cast<std::size_t>(N)) scratch.resize(static_cast<std::size_t>(N));
       for (float*& d : dst)
         if (!d) d = scratch.data();
       double m1[16], m2[16];
-      moments_rows_avx512(x + q0, view.ld, N, dst, m1, m2);
+      kernels::realization_sums_rows16(kernels::default_cpu_arch(), x + q0, view.ld, N, dst, m1, m2);
       std::copy(m1, m1 + (q1 - q0), sum1 + q0);
       std::copy(m2, m2 + (q1 - q0), sum2 + q0);
       continue;
     }
-#endif
     realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
     for (std::int64_t j = 0; j < q1 - q0; ++j)
-      if (dst[j]) copy_rows_portable(x, view.ld, N, q0 + j, 1, &dst[j]);
+      if (dst[j])
+        kernels::realization_rows(kernels::default_cpu_arch(), x, view.ld, N, q0 + j, 1, &dst[j]);
   }
 }
 
@@ -264,10 +85,7 @@ void moments_and_rows(BlockSink& sink, std::int64_t row, const BatchView<float>&
 
 void copy_realizations_to_rows(const float* src, std::int64_t ld, std::int64_t n_samples,
                                std::int64_t r0, std::int64_t rows, float* const* dst) {
-#ifdef GUSTMC_TRANSPOSE_AVX512
-  if (rows == 16 && have_avx512f()) return transpose16_avx512(src + r0, ld, n_samples, dst);
-#endif
-  copy_rows_portable(src, ld, n_samples, r0, rows, dst);
+  kernels::realization_rows(kernels::default_cpu_arch(), src, ld, n_samples, r0, rows, dst);
 }
 
 void EnsembleBuffer::Free::operator()(float* p) const noexcept { std::free(p); }
