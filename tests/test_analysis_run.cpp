@@ -180,6 +180,15 @@ TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
   } else {
     EXPECT_EQ(r.exit_code, 0) << r.output;
   }
+  // --backend auto: the GPU where one is present, else the CPU plan (recorded in the file)
+  r = test::run_command(bin + " run --backend auto --quiet --set run.realizations=2 "
+                              "--set run.length_ft=4000 -o " + dir / "auto.h5",
+                        dir / "out.txt");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  if (r.exit_code == 0)
+    EXPECT_EQ(H5File(dir / "auto.h5").attr_string("/", "backend").rfind(
+                  cuda_backend_available() ? "cuda" : "cpu-", 0),
+              0u);
   r = test::run_command(bin + " analyze " + dir / "a.h5" + " --set run.seed=3", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("analysis.* and loads.* keys only"), std::string::npos) << r.output;
