@@ -185,10 +185,11 @@ TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
                               "--set run.length_ft=4000 -o " + dir / "auto.h5",
                         dir / "out.txt");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  if (r.exit_code == 0)
+  if (r.exit_code == 0) {
     EXPECT_EQ(H5File(dir / "auto.h5").attr_string("/", "backend").rfind(
                   cuda_backend_available() ? "cuda" : "cpu-", 0),
               0u);
+  }
   r = test::run_command(bin + " analyze " + dir / "a.h5" + " --set run.seed=3", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("analysis.* and loads.* keys only"), std::string::npos) << r.output;
