@@ -1,7 +1,5 @@
 // `gustmc analyze FILE`: the exceedance and loads analysis of a stored ensemble, streamed over the
 // file in blocks of realizations, written into the file as /analysis and summarised on stdout.
-#include <unistd.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -27,10 +25,7 @@ int run_analyze(const AnalyzeArgs& a) {
       a.file, a.sets, a.block, [&](std::int64_t done, std::int64_t total) {
         if (!progress)
           progress = std::make_unique<ProgressReporter>(
-              total, stderr,
-              a.quiet ? ProgressReporter::Mode::quiet
-                      : (isatty(fileno(stderr)) ? ProgressReporter::Mode::bar
-                                                : ProgressReporter::Mode::lines));
+              total, stderr, ProgressReporter::mode_for(stderr, a.quiet));
         progress->update(done);
       });
   if (progress) progress->finish(fa.results.realizations);

@@ -1,6 +1,4 @@
 // `gustmc run [CONFIG]`: an ensemble of gust histories streamed to one HDF5 file.
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -90,9 +88,7 @@ int run_run(const RunArgs& a) {
   // A file-size limit (ulimit -f) or a full disk must surface as a write error, not kill us.
   std::signal(SIGXFSZ, SIG_IGN);
   ProgressReporter progress(config.realizations, stderr,
-                            a.quiet ? ProgressReporter::Mode::quiet
-                                    : (isatty(fileno(stderr)) ? ProgressReporter::Mode::bar
-                                                              : ProgressReporter::Mode::lines));
+                            ProgressReporter::mode_for(stderr, a.quiet));
   RunSummary summary;
   try {
     summary = run_with_analysis(config, *generator, &g_cancel,

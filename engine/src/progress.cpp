@@ -20,8 +20,13 @@ std::string duration(double s) {
 }
 }  // namespace
 
+ProgressReporter::Mode ProgressReporter::mode_for(std::FILE* out, bool quiet) {
+  if (quiet) return Mode::quiet;
+  return isatty(fileno(out)) ? Mode::bar : Mode::lines;
+}
+
 ProgressReporter::ProgressReporter(std::int64_t total, std::FILE* out)
-    : ProgressReporter(total, out, isatty(fileno(out)) ? Mode::bar : Mode::lines) {}
+    : ProgressReporter(total, out, mode_for(out)) {}
 
 ProgressReporter::ProgressReporter(std::int64_t total, std::FILE* out, Mode mode,
                                    double line_interval_s)

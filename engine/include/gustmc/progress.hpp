@@ -11,7 +11,9 @@ namespace gustmc {
 class ProgressReporter {
  public:
   enum class Mode { quiet, bar, lines };
-  /// `mode` defaults to bar when `out` is a terminal, lines otherwise.
+  /// quiet, else bar when `out` is a terminal, lines otherwise (the constructor's default).
+  static Mode mode_for(std::FILE* out, bool quiet = false);
+  /// `mode` defaults to mode_for(out).
   explicit ProgressReporter(std::int64_t total, std::FILE* out = stderr);
   ProgressReporter(std::int64_t total, std::FILE* out, Mode mode, double line_interval_s = 5.0);
   /// Realizations done so far; redraws at most 10 times a second (bar) or every interval (lines).
