@@ -1,9 +1,7 @@
 #include "gustmc/analysis_output.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -182,11 +180,13 @@ class LoadsHistoryWriter {
     if (count <= 0) return;
     rowbuf_.resize(std::size_t(count * samples_));
     for (std::size_t i = 0; i < sets_.size(); ++i) {
-      const float* src = outs[i];
-      for (std::int64_t n0 = 0; n0 < samples_; n0 += 16)  // [sample][ld] -> [realization][sample]
-        for (std::int64_t q = 0; q < count; ++q)
-          for (std::int64_t n = n0; n < std::min(samples_, n0 + 16); ++n)
-            rowbuf_[std::size_t(q * samples_ + n)] = src[n * ld + q];
+      // [sample][ld] -> [realization][sample], 16 realizations at a time (the writer's transpose)
+      for (std::int64_t q0 = 0; q0 < count; q0 += 16) {
+        const std::int64_t rows = std::min<std::int64_t>(16, count - q0);
+        float* dst[16];
+        for (std::int64_t j = 0; j < rows; ++j) dst[j] = rowbuf_.data() + (q0 + j) * samples_;
+        copy_realizations_to_rows(outs[i], ld, samples_, q0, rows, dst);
+      }
       Handle fs(H5Dget_space(sets_[i].get()), H5Sclose);
       const hsize_t start[2] = {hsize_t(row), 0}, cnt[2] = {hsize_t(count), hsize_t(samples_)};
       H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start, nullptr, cnt, nullptr);
