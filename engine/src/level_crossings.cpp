@@ -61,19 +61,4 @@ void LevelCrossingCounter::add_counts(const std::int64_t* up, const std::int64_t
   intervals_ += std::max<std::int64_t>(n - 1, 0);
 }
 
-void LevelCrossingCounter::merge(const LevelCrossingCounter& o) {
-  if (o.levels_ != levels_)
-    throw Error(Errc::invalid_input, "analysis.levels", "cannot merge counters over different levels");
-  for (std::size_t i = 0; i < levels_.size(); ++i) {
-    up_[i] += o.up_[i];
-    down_[i] += o.down_[i];
-    up_sq_[i] += o.up_sq_[i];
-    down_sq_[i] += o.down_sq_[i];
-  }
-  max_.insert(max_.end(), o.max_.begin(), o.max_.end());
-  min_.insert(min_.end(), o.min_.begin(), o.min_.end());
-  samples_ += o.samples_;
-  intervals_ += o.intervals_;
-}
-
 }  // namespace gustmc

@@ -133,23 +133,9 @@ WelchPsd& WelchPsd::operator=(WelchPsd&&) noexcept = default;
 void WelchPsd::add(const double* x, std::size_t n, std::ptrdiff_t stride) { impl_->add(x, n, stride); }
 void WelchPsd::add(const float* x, std::size_t n, std::ptrdiff_t stride) { impl_->add(x, n, stride); }
 
-std::size_t WelchPsd::record_sums(const float* x, std::size_t n, std::ptrdiff_t stride, double* bins) {
-  return impl_->sums(x, n, stride, bins);
-}
-
 void WelchPsd::add_record_sums(const double* bins, std::size_t segments) {
   for (std::size_t k = 0; k < impl_->sum.size(); ++k) impl_->sum[k] += bins[k];
   impl_->count(segments);
-}
-
-void WelchPsd::merge(const WelchPsd& o) {
-  auto& m = *impl_;
-  if (o.impl_->n != m.n || o.impl_->dx != m.dx)
-    throw Error(Errc::invalid_input, "analysis.welch_segment", "cannot merge different Welch grids");
-  for (std::size_t k = 0; k < m.sum.size(); ++k) m.sum[k] += o.impl_->sum[k];
-  m.segments += o.impl_->segments;
-  m.records += o.impl_->records;
-  if (o.impl_->per_record) m.per_record = o.impl_->per_record;
 }
 
 std::size_t WelchPsd::segment_length() const noexcept { return impl_->n; }

@@ -38,8 +38,6 @@ class LevelCrossingCounter {
   void add_counts(const std::int64_t* up, const std::int64_t* down, double max, double min,
                   std::int64_t n);
 
-  /// Adds another counter over the same levels (records appended after this one's).
-  void merge(const LevelCrossingCounter& other);
 
  private:
   std::vector<double> levels_;

@@ -19,16 +19,13 @@ class WelchPsd {
   /// Adds one record (records are taken as independent). n >= segment_length.
   void add(const double* x, std::size_t n, std::ptrdiff_t stride = 1);
   void add(const float* x, std::size_t n, std::ptrdiff_t stride = 1);
-  /// Adds another estimate's accumulated periodograms (same segment length and dx).
-  void merge(const WelchPsd& other);
-  /// The windowed periodogram sums of one record into bins[0 ... segment_length/2] (added), without
-  /// changing this estimate; returns the number of segments. Lets threads compute records
-  /// independently and add_record_sums() combine them in a fixed order.
-  std::size_t record_sums(const float* x, std::size_t n, std::ptrdiff_t stride, double* bins);
+  /// Adds one record's windowed periodogram sums, computed elsewhere (block_sums), in the order
+  /// the records are to count.
   void add_record_sums(const double* bins, std::size_t segments);
-  /// record_sums() of up to 16 records at once, held in the SoA layout (sample k of record g at
-  /// x[k ld + g]): one batched single-precision FFTW transform per segment, vectorized across the
-  /// records. bins[bin * count + g] are added to; returns the segments per record. Thread-safe;
+  /// The windowed periodogram sums of up to 16 records at once, held in the SoA layout (sample k
+  /// of record g at x[k ld + g]): one batched single-precision FFTW transform per segment,
+  /// vectorized across the records. bins[bin * count + g] are added to (bins 0 ... N/2), without
+  /// changing this estimate; returns the segments per record. Thread-safe;
   /// each record's sums do not depend on which batch or lane it is in.
   std::size_t block_sums(const float* x, std::size_t n, std::ptrdiff_t ld, std::size_t count,
                          double* bins) const;
