@@ -33,24 +33,10 @@ using bench::AlignedBuf;
 
 constexpr std::int64_t kSamples = 2048, kRealizations = 128;
 
-TurbulenceParameters params(Model m) {
-  TurbulenceParameters t{};
-  t.model = m;
-  t.spec = SpecForm::mil_f_8785c;
-  t.regime = AltitudeRegime::medium_high;
-  t.altitude_ft = 5000;
-  t.airspeed_fps = 500;
-  t.wingspan_ft = 100;
-  t.sigma_u_fps = t.sigma_v_fps = t.sigma_w_fps = 10;
-  t.L_u_ft = t.L_v_ft = t.L_w_ft = m == Model::dryden ? 1750 : 2500;
-  t.vk_constant = VonKarmanConstant::exact;
-  return t;
-}
-
 void run_dryden(benchmark::State& state, DrydenFilter f, std::vector<Component> comps,
                 RateMethod rm, int threads, std::int64_t kRealizations = ::kRealizations) {
   DrydenEnsembleConfig c;
-  c.turbulence = params(f == DrydenFilter::vk_rational ? Model::von_karman : Model::dryden);
+  c.turbulence = bench::design_point(f == DrydenFilter::vk_rational ? Model::von_karman : Model::dryden, 10.0);
   c.components = comps;
   c.filter = f;
   c.rate_method = rm;

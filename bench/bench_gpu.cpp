@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "gustmc/cuda_generator.hpp"
 #include "gustmc/dryden_ensemble.hpp"
 #include "gustmc/kernels/cuda_device.hpp"
@@ -39,26 +40,12 @@ double fp32_peak_flops() {
   return 2.0 * 128 * kernels::cuda_device_sm_count(0) * kernels::cuda_device_clock_khz(0) * 1e3;
 }
 
-TurbulenceParameters turbulence(Model m) {
-  TurbulenceParameters t{};
-  t.model = m;
-  t.spec = SpecForm::mil_f_8785c;
-  t.regime = AltitudeRegime::medium_high;
-  t.altitude_ft = 5000;
-  t.airspeed_fps = 500;
-  t.wingspan_ft = 100;
-  t.sigma_u_fps = t.sigma_v_fps = t.sigma_w_fps = 1.0;
-  t.L_u_ft = t.L_v_ft = t.L_w_ft = m == Model::von_karman ? 2500.0 : 1750.0;
-  t.vk_constant = VonKarmanConstant::exact;
-  return t;
-}
-
 /// The paper's SoS case (von Karman u, L = 2500 ft, f = 0.01: K = 99) as a CUDA generator.
 std::unique_ptr<CudaGenerator> sos_gpu(const std::string& kernel, const std::string& precision,
                                        std::int64_t n, std::int64_t chunk, int anchor = 0) {
   SosEnsembleConfig c;
   c.anchor_interval = anchor;
-  c.turbulence = turbulence(Model::von_karman);
+  c.turbulence = bench::design_point(Model::von_karman, 1.0);
   c.components = {Component::u};
   c.n_samples = n;
   c.kernel = kernel;
@@ -112,7 +99,7 @@ void philox(benchmark::State& state, bool normals) {
 
 std::unique_ptr<CudaGenerator> dryden_gpu(DrydenFilter f, std::int64_t chunk) {
   DrydenEnsembleConfig c;
-  c.turbulence = turbulence(f == DrydenFilter::vk_rational ? Model::von_karman : Model::dryden);
+  c.turbulence = bench::design_point(f == DrydenFilter::vk_rational ? Model::von_karman : Model::dryden, 1.0);
   c.components = {Component::u, Component::v, Component::w};
   c.filter = f;
   c.dx_ft = 10.0;

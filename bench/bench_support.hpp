@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/mil_spec.hpp"
 
 namespace gustmc::bench {
 
@@ -16,6 +17,22 @@ inline const bool arch_context_added = [] {
                               std::string(kernels::cpu_arch_name(kernels::default_cpu_arch())));
   return true;
 }();
+
+/// The benchmarks' turbulence: medium/high altitude (5,000 ft, 500 ft/s, b = 100 ft), isotropic
+/// sigma [ft/s], L = 1750 ft (Dryden) or 2500 ft (von Karman), the exact von Karman constant.
+inline TurbulenceParameters design_point(Model m, double sigma_fps) {
+  TurbulenceParameters t{};
+  t.model = m;
+  t.spec = SpecForm::mil_f_8785c;
+  t.regime = AltitudeRegime::medium_high;
+  t.altitude_ft = 5000;
+  t.airspeed_fps = 500;
+  t.wingspan_ft = 100;
+  t.sigma_u_fps = t.sigma_v_fps = t.sigma_w_fps = sigma_fps;
+  t.L_u_ft = t.L_v_ft = t.L_w_ft = m == Model::dryden ? 1750.0 : 2500.0;
+  t.vk_constant = VonKarmanConstant::exact;
+  return t;
+}
 
 /// 64-byte aligned, zero-initialised buffer of n values (SoA outputs of the plans).
 template <class T>
