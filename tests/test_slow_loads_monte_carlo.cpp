@@ -6,6 +6,7 @@
 
 #include <boost/math/special_functions/owens_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -74,6 +75,12 @@ double mean_square_se(const ChannelResult& c) {
 
 constexpr double kZ = 3.89;  // two-sided 1e-4
 
+// The analysis reports 95 % intervals (normal, 1.96 standard errors): |psd - mc| inside the same
+// interval widened to the 1e-4 level.
+bool inside_1e4(double psd, double mc, double lo, double hi) {
+  return std::fabs(psd - mc) <= kZ / 1.959964 * std::max(mc - lo, hi - mc);
+}
+
 PsdResponse psd_method(const RunConfig& cfg, double sigma_scale, double L_scale) {
   const auto loads = make_loads_model(cfg);
   TurbulenceParameters p = cfg.parameters;
@@ -92,23 +99,25 @@ TEST(LoadsMonteCarlo, SigmaAndAbarAgreeWithThePsdMethod) {
   // sigma_y^2 inside the 1e-4 band of the Monte-Carlo mean square
   EXPECT_LE(std::fabs(nz.sigma_hat * nz.sigma_hat - right.m0), kZ * se)
       << "MC " << nz.sigma_hat << " PSD " << right.sigma_y << " se(ms) " << se;
-  // The comparison the analysis reports (95 % CI) contains the PSD value too.
+  // The comparison the analysis reports agrees at the same level.
   ASSERT_EQ(s.res.loads.size(), 2u);
   const LoadComparison& lc = s.res.loads[0];
   EXPECT_EQ(lc.output, "delta_nz");
   EXPECT_NEAR(lc.psd_sigma, right.sigma_y, 1e-9 * right.sigma_y);
-  EXPECT_LE(lc.mc_a_bar_lo, lc.psd_a_bar);
-  EXPECT_GE(lc.mc_a_bar_hi, lc.psd_a_bar);
+  EXPECT_TRUE(inside_1e4(lc.psd_a_bar, lc.mc_a_bar, lc.mc_a_bar_lo, lc.mc_a_bar_hi));
   // A 5 % error in sigma_w moves sigma_y by 5 %: far outside the band.
   const PsdResponse wrong_sigma = psd_method(s.cfg, 1.05, 1.0);
   EXPECT_GT(std::fabs(nz.sigma_hat * nz.sigma_hat - wrong_sigma.m0), kZ * se);
-  // N0 of the response: the zero up-crossing count against the PSD method's N0, within the
-  // between-record standard error of the count, plus 1 % for the crossings a sampled record misses
-  // within a step (the sampled-Gaussian and Rice rates differ by 0.3 % at dt = 8 ms here).
+  // N0 of the response: the zero up-crossing count against the rate a record sampled at dt has
+  // for the PSD method's spectrum (arccos(rho1) / (2 pi dt), exact for a sampled Gaussian
+  // sequence), within the 1e-4 band of the count's between-record standard error. Rice's
+  // continuous N0 counts the crossings a sampled record misses within a step (3 % more here) and
+  // fails the same check.
   ASSERT_EQ(nz.levels[0], 0.0);
   const double T_s = double(nz.intervals) * s.cfg.dx_ft / s.cfg.parameters.airspeed_fps;
-  EXPECT_LE(std::fabs(double(nz.up[0]) - right.n0_per_s * T_s),
-            kZ * nz.up_count_se[0] + 0.01 * double(nz.up[0]))
+  EXPECT_LE(std::fabs(double(nz.up[0]) - lc.psd_n0_sampled_per_s * T_s), kZ * nz.up_count_se[0])
+      << nz.up[0] << " vs " << lc.psd_n0_sampled_per_s * T_s;
+  EXPECT_GT(std::fabs(double(nz.up[0]) - right.n0_per_s * T_s), kZ * nz.up_count_se[0])
       << nz.up[0] << " vs " << right.n0_per_s * T_s;
 }
 
@@ -132,13 +141,16 @@ TEST(LoadsMonteCarlo, DesignLoadByBothMethods) {
   const LoadComparison& lc = study().res.loads[0];
   // Limit load 1 g +/- U_sigma A-bar with U_sigma = 85 ft/s (CS-25.341(b)(3), below 24,000 ft)
   EXPECT_NEAR(lc.psd_limit_increment, 85.0 * lc.psd_a_bar, 1e-12);
-  EXPECT_LE(lc.mc_limit_lo, lc.psd_limit_increment);
-  EXPECT_GE(lc.mc_limit_hi, lc.psd_limit_increment);
+  EXPECT_TRUE(inside_1e4(lc.psd_limit_increment, lc.mc_limit_increment, lc.mc_limit_lo,
+                         lc.mc_limit_hi));
   // The level exceeded 2e-5 times per hour, by Rice from each method's sigma and N0.
   EXPECT_NEAR(lc.psd_design_level,
               lc.psd_sigma * std::sqrt(2 * std::log(lc.psd_n0_per_s * 3600 / 2e-5)), 1e-12);
-  EXPECT_LE(lc.mc_design_lo, lc.psd_design_level);
-  EXPECT_GE(lc.mc_design_hi, lc.psd_design_level);
+  EXPECT_TRUE(inside_1e4(lc.psd_design_level, lc.mc_design_level, lc.mc_design_lo,
+                         lc.mc_design_hi));
+  // sigma_w 5 % off moves both loads by 5 %: outside
+  EXPECT_FALSE(inside_1e4(1.05 * lc.psd_limit_increment, lc.mc_limit_increment, lc.mc_limit_lo,
+                          lc.mc_limit_hi));
 }
 
 TEST(LoadsMonteCarlo, GustExceedanceMatchesTheSampledGaussianRate) {
