@@ -6,6 +6,16 @@
 //   dryden/<filter>/cuda                items = samples (components x samples x realizations)
 //   e2e/.../cuda_to_host                generate() into a host BatchView (PCIe + staging copy)
 //   stats/.../cuda                      generate_statistics: histories never leave the device
+//   analysis/<method>/<variant>/cuda    CudaAnalysis (the device side of `gustmc run --backend cuda`
+//                                       with output.store = statistics): every channel's records on
+//                                       the device, merged into an EnsembleAnalysis on the host;
+//                                       items = gust samples (components x samples x realizations).
+//                                       Variants: gen_only (generate_device_only, the baseline of the
+//                                       same run), moments (moments, extremes, the 11 default crossing levels),
+//                                       psd (+ Welch of every record, N = 1024), psd_loads (+ the
+//                                       example airplane's response and its channels), default (the
+//                                       `gustmc run` defaults: PSD of 256 records, autocovariance of 16,
+//                                       loads)
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -13,7 +23,12 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "gustmc/cuda_analysis.hpp"
 #include "gustmc/cuda_generator.hpp"
+#include "gustmc/ensemble_analysis.hpp"
+#include "gustmc/ensemble_config.hpp"
+#include "gustmc/loads_model.hpp"
+#include "gustmc/run_config.hpp"
 #include "gustmc/dryden_ensemble.hpp"
 #include "gustmc/kernels/cuda_device.hpp"
 #include "gustmc/kernels/cuda_dryden.hpp"
@@ -147,6 +162,52 @@ void e2e(benchmark::State& state, bool stats) {
   state.counters["chunk"] = static_cast<double>(g->chunk_realizations());
 }
 
+/// The device analysis of `count` realizations of 4096 samples (Dx = 4 ft) of u and w per iteration.
+void analysis(benchmark::State& state, const std::string& method, const std::string& variant) {
+  if (skip_without_device(state)) return;
+  const std::int64_t count = 32768;
+  RunSettings s;
+  s.set("run.components", std::vector<std::string>{"u", "w"});
+  s.set("run.realizations", count);
+  s.set("run.length_ft", 16384.0);
+  s.set("generator.method", method);
+  s.set("analysis.welch_segment", std::int64_t{1024});
+  s.set("loads.model", std::string(variant == "psd_loads" || variant == "default" ? "auto" : "none"));
+  if (variant == "moments") {
+    s.set("analysis.welch_segment", std::int64_t{-1});
+    s.set("analysis.max_lag", std::int64_t{0});
+  } else if (variant == "psd" || variant == "psd_loads") {
+    s.set("analysis.max_lag", std::int64_t{0});
+    s.set("analysis.psd_realizations", std::int64_t{0});
+  }
+  const RunConfig c = resolve_run_config(s);
+  std::shared_ptr<const EnsembleGenerator> cpu = make_generator(c);
+  auto gpu = make_cuda_generator(cpu, CudaGeneratorOptions{});
+  const std::optional<LoadsModel> loads = make_loads_model(c);
+  std::unique_ptr<EnsembleAnalysis> an;
+  std::unique_ptr<CudaAnalysis> dev;
+  if (variant != "gen_only") {
+    an = std::make_unique<EnsembleAnalysis>(c, gpu->components(), gpu->attributes(), loads);
+    dev = std::make_unique<CudaAnalysis>(*gpu, an->channels(), loads);
+  }
+  const auto sink = [&](std::int64_t, std::int64_t n, const std::vector<const RecordStatistics*>& r) {
+    an->add_records(n, gpu->samples(), r);
+  };
+  std::uint64_t first = 0;
+  auto once = [&] {
+    if (dev)
+      dev->run(5, first, std::int64_t(first), count, sink);
+    else
+      gpu->generate_device_only(5, first, count);
+    first += std::uint64_t(count);
+  };
+  once();  // warm-up: module load, cuFFT plans' first use
+  for (auto _ : state) once();
+  state.SetItemsProcessed(state.iterations() * std::int64_t(gpu->components().size()) * gpu->samples() * count);
+  state.counters["chunk"] = static_cast<double>(gpu->chunk_realizations());
+  state.counters["channels"] = an ? static_cast<double>(an->channels().size()) : 0.0;
+}
+
 void register_all() {
   const std::string shape = "/cuda/R:" + std::to_string(realizations) + "/N:" + std::to_string(samples);
   for (const char* k : {"rotation", "reinsch", "exact-libm", "exact-simd"})
@@ -177,6 +238,11 @@ void register_all() {
   benchmark::RegisterBenchmark("stats/sos-reinsch/float/cuda_in_situ/R:65536/N:5001",
                                [](benchmark::State& s) { e2e(s, true); })
       ->Unit(benchmark::kMillisecond)->UseRealTime();
+  for (const char* m : {"sos-reinsch", "dryden-beal"})
+    for (const char* v : {"gen_only", "moments", "psd", "psd_loads", "default"})
+      benchmark::RegisterBenchmark(("analysis/" + std::string(m) + "/" + v + "/cuda/R:32768/N:4096").c_str(),
+                                   [m, v](benchmark::State& s) { analysis(s, m, v); })
+          ->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 const int registered_ = (register_all(), 0);
 

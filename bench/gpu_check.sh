@@ -6,7 +6,9 @@
 #      exact-simd, exact-libm) on this machine's CPU for the ratio
 #   4. a Markdown report: term-samples/s, fraction of the FP32 FMA peak (4 flops = 2 FMAs per
 #      term-sample over 2 x 128 lanes x SMs x clock), normals/s, Dryden samples/s, end-to-end,
-#      GPU / CPU ratios measured in this run
+#      GPU / CPU ratios measured in this run, and the device in-situ analysis (statistics-only
+#      samples/s with and without PSD and loads, each as a fraction of generate_device_only of the
+#      same method in the same run)
 # Writes $OUT/gpu_report.md (or ./gpu_report.md) plus the raw JSON/XML next to it. Without a GPU it
 # says so in the report and exits 0 after the build and the CPU part. Exit 1 only when the build or
 # a test fails.
@@ -34,7 +36,7 @@ section() { printf '\n## %s\n\n' "$1" >> "$REPORT"; }
 } > "$REPORT"
 
 # ---- 1. build ---------------------------------------------------------------------------------------
-TARGETS="test_gpu_backend test_cuda_column_form test_record_statistics_body bench_gpu bench_sos"
+TARGETS="test_gpu_backend test_cuda_column_form test_record_statistics_body test_cuda_statistics_bodies bench_gpu bench_sos"
 log "configure + build ($BUILD, -j$JOBS): $TARGETS"
 if ! timeout 60 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DGUSTMC_CUDA=ON \
       -DCMAKE_CUDA_ARCHITECTURES=90 -DGUSTMC_BUILD_EXAMPLES=OFF > "$OUTDIR/configure.log" 2>&1; then
@@ -52,7 +54,7 @@ echo "Release, GUSTMC_CUDA=ON, sm_90, $(( $(date +%s) - START )) s, $warnings wa
 
 # ---- 2. CPU tests of the device bodies ---------------------------------------------------------------
 section "CPU tests of the device kernel bodies"
-for t in test_cuda_column_form test_record_statistics_body; do
+for t in test_cuda_column_form test_record_statistics_body test_cuda_statistics_bodies; do
   log "$t"
   if timeout 120 "$BUILD/tests/$t" --gtest_output="xml:$OUTDIR/$t.xml" > "$OUTDIR/$t.log" 2>&1; then
     echo "- $t: $(grep -E '^\[  PASSED  \]' "$OUTDIR/$t.log" | head -1)" >> "$REPORT"
@@ -97,7 +99,7 @@ fi
 
 # ---- 4. benchmarks -----------------------------------------------------------------------------------
 log "bench_gpu"
-timeout 240 "$BUILD/bench/bench_gpu" --benchmark_min_time=0.3 --benchmark_format=json \
+timeout 240 "$BUILD/bench/bench_gpu" --benchmark_min_time=0.2 --benchmark_format=json \
   --benchmark_out="$OUTDIR/bench_gpu.json" --benchmark_out_format=json > "$OUTDIR/bench_gpu.log" 2>&1 \
   || { log "bench_gpu failed or timed out"; status=1; }
 log "bench_sos (CPU, same machine)"
@@ -131,7 +133,8 @@ for b in gpu["benchmarks"]:
         continue
     r = b.get("items_per_second", 0.0)
     unit = {"sos": "term-samples/s", "noise": "values/s", "dryden": "samples/s",
-            "e2e": "samples/s to host", "stats": "samples/s (in situ)"}.get(name.split("/")[0], "items/s")
+            "e2e": "samples/s to host", "stats": "samples/s (in situ)",
+            "analysis": "gust samples/s (device analysis)"}.get(name.split("/")[0], "items/s")
     frac = b.get("frac_fp32_fma_peak")
     kern = name.split("/")[1] if name.startswith("sos/") and "/float/" in name else None
     c = cpu_rate.get(kern) if kern else None
@@ -139,6 +142,22 @@ for b in gpu["benchmarks"]:
     allc = ("%.1f x" % (r / (c * ncpu))) if c else ""
     print("| %s | %.3g | %s | %s | %s | %s |" % (name, r, unit, ("%.1f %%" % (100 * frac)) if frac is not None else "", one, allc))
 print()
+base = {}
+for b in gpu["benchmarks"]:
+    p = b["name"].replace("/real_time", "").split("/")
+    if p[0] == "analysis" and p[2] == "gen_only" and not b.get("error_occurred"):
+        base[p[1]] = b.get("items_per_second", 0.0)
+rows = [b for b in gpu["benchmarks"] if b["name"].startswith("analysis/") and not b.get("error_occurred")]
+if rows:
+    print("Device in-situ analysis (statistics only; histories never leave the device), R = 32768, N = 4096, u and w:")
+    print()
+    print("| method | variant | gust samples/s | / generate_device_only |")
+    print("|---|---|---:|---:|")
+    for b in rows:
+        p = b["name"].replace("/real_time", "").split("/")
+        r = b.get("items_per_second", 0.0)
+        print("| %s | %s | %.3g | %s |" % (p[1], p[2], r, ("%.2f" % (r / base[p[1]])) if base.get(p[1]) else ""))
+    print()
 print("CPU (this machine, 1 core, bench_sos paper case K = 99, N = 5001): " +
       ", ".join("%s %.3g term-samples/s" % (k, v) for k, v in sorted(cpu_rate.items())))
 print()

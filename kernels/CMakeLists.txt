@@ -46,7 +46,9 @@ if(GUSTMC_CUDA)
   add_library(gustmc::kernels_cuda ALIAS gustmc_kernels_cuda)
   target_include_directories(gustmc_kernels_cuda PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-  target_link_libraries(gustmc_kernels_cuda PUBLIC CUDA::cudart_static PRIVATE Random123::Random123)
+  # cuFFT: the batched Welch periodograms of the device in-situ analysis (cuda_analysis.cu).
+  target_link_libraries(gustmc_kernels_cuda PUBLIC CUDA::cudart_static PRIVATE Random123::Random123
+                        CUDA::cufft)
   target_compile_features(gustmc_kernels_cuda PUBLIC cxx_std_20)
   set_target_properties(gustmc_kernels_cuda PROPERTIES CUDA_STANDARD 20 POSITION_INDEPENDENT_CODE ON
                                                        CUDA_SEPARABLE_COMPILATION OFF)

@@ -6,6 +6,12 @@
 //   sos exact-libm (__sinf): |y_cuda - y_cpu| <= A K 1.4e-6 + 2 A K^2 2^-24 (derivation in
 //     test_cuda_column_form.cpp), and a wrong realization is far outside it
 //   in-situ statistics: exactly the record_statistics of the same histories on the CPU
+//   device analysis (cuda_analysis.hpp): every channel's RecordStatistics against
+//     ComponentStatistics::compute_records of the same histories (gusts and the loads response):
+//     moments, extremes, crossings, autocovariance identical; Welch bins within the two-float-FFT
+//     bound of welch_segments_body.hpp; and `gustmc run` with backend cpu vs cuda, output.store =
+//     statistics: /analysis identical but for psd_hat (same bound, ensemble form), which a run of
+//     another seed breaks
 // Chunks of 256 realizations (several per call, the last one partial) exercise the two-stream pipeline.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -17,6 +23,14 @@
 #include <vector>
 
 #include "dryden_fixtures.hpp"
+#include "ensemble_h5.hpp"
+#include "gustmc/analysis_output.hpp"
+#include "gustmc/cuda_analysis.hpp"
+#include "gustmc/ensemble_analysis.hpp"
+#include "gustmc/ensemble_config.hpp"
+#include "gustmc/kernels/welch_segments_body.hpp"
+#include "gustmc/loads_model.hpp"
+#include "gustmc/run_config.hpp"
 #include "gustmc/cuda_generator.hpp"
 #include "gustmc/dryden_ensemble.hpp"
 #include "gustmc/error.hpp"
@@ -313,6 +327,186 @@ TEST(GpuBackend, UnportedMethodIsRefused) {
     EXPECT_EQ(e.field(), "generator.backend");
     EXPECT_NE(std::string(e.what()).find("ported are"), std::string::npos) << e.what();
   }
+}
+
+// ---- device analysis --------------------------------------------------------------------------
+
+RunConfig analysis_config(const std::string& path, const std::vector<std::string>& extra) {
+  RunSettings s;
+  s.set("run.components", std::vector<std::string>{"u", "w"});
+  s.set("run.realizations", std::int64_t{600});
+  s.set("run.length_ft", 8000.0);  // 2000 samples at Dx = 4 ft
+  s.set("analysis.welch_segment", std::int64_t{256});
+  s.set("analysis.max_lag", std::int64_t{64});
+  s.set("loads.skip_s", 2.0);
+  s.set("output.path", path);
+  s.set("output.fsync", false);
+  for (const std::string& e : extra) s.set_assignment(e);
+  return resolve_run_config(s);
+}
+
+/// Largest |a - b| / bound over bins, bound of welch_segments_body.hpp for one record's sums or
+/// (psd_form) for an ensemble PSD.
+double welch_ratio(const std::vector<double>& a, const std::vector<double>& b, std::int64_t segment,
+                   bool psd_form) {
+  // E = sum_s ||X_s||^2: from one-sided bin sums b (interior bins count twice), or from the PSD
+  // itself (psd = 2 norm b inside, norm b at the edges: E norm = sum psd, and sqrt(2 E) inside).
+  double E = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    E += (psd_form || k == 0 || k + 1 == a.size() ? 1.0 : 2.0) * a[k];
+  const double eps = kernels::welch_float_fft_error(segment);
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double m = psd_form && k != 0 && k + 1 != a.size() ? 2.0 : 1.0;
+    const double bound = 2 * eps * std::sqrt(m * E) * (std::sqrt(a[k]) + std::sqrt(b[k])) + 1e-12 * a[k];
+    worst = std::max(worst, std::abs(a[k] - b[k]) / bound);
+  }
+  return worst;
+}
+
+TEST(GpuBackend, DeviceRecordsEqualTheCpuRecordsOfTheSameHistories) {
+  GUSTMC_REQUIRE_GPU();
+  if (!fma_arch()) GTEST_SKIP() << "the device matches the FMA CPU archs";
+  test::TempDir dir;
+  for (const std::string method : {"dryden-beal", "sos-reinsch"}) {
+    SCOPED_TRACE(method);
+    // Limits that cross the 256-realization chunks: PSD for 300 records, autocovariance for 270.
+    const RunConfig config = analysis_config(dir / "unused.h5",
+                                             {"generator.method=\"" + method + "\"",
+                                              "analysis.psd_realizations=300",
+                                              "analysis.acov_realizations=270"});
+    std::shared_ptr<const EnsembleGenerator> cpu = make_generator(config);
+    auto gpu = make_cuda_generator(cpu, small_chunks());
+    const std::optional<LoadsModel> loads = make_loads_model(config);
+    ASSERT_TRUE(loads);
+    EnsembleAnalysis analysis(config, gpu->components(), gpu->attributes(), loads);
+    const auto& channels = analysis.channels();
+    const std::int64_t count = 600, n = gpu->samples();
+    const std::uint64_t seed = 21, first = 1000;
+    std::vector<std::vector<RecordStatistics>> dev(channels.size());
+    CudaAnalysis device(*gpu, channels, loads);
+    std::int64_t next = 0;
+    device.run(seed, first, 0, count,
+               [&](std::int64_t index, std::int64_t c, const std::vector<const RecordStatistics*>& r) {
+                 EXPECT_EQ(index, next);  // in realization order
+                 next = index + c;
+                 for (std::size_t q = 0; q < r.size(); ++q) dev[q].insert(dev[q].end(), r[q], r[q] + c);
+               });
+    ASSERT_EQ(next, count);
+    // The CPU records of the same histories (generate() brings them to the host).
+    Batch hist(*gpu, count);
+    gpu->generate(seed, first, count, hist.view);
+    std::vector<std::vector<float>> outs(std::size_t(loads->system.n_outputs),
+                                         std::vector<float>(std::size_t(n * hist.ld)));
+    std::vector<float*> out_ptrs;
+    for (auto& o : outs) out_ptrs.push_back(o.data());
+    run_loads_response(*loads, hist.view, count, out_ptrs.data());
+    const auto comps = gpu->components();
+    std::int64_t psd_records = 0, acov_records = 0;
+    double worst = 0;
+    for (std::size_t q = 0; q < channels.size(); ++q) {
+      const float* data = q < comps.size() ? hist.view[comps[q]] : outs[q - comps.size()].data();
+      std::vector<RecordStatistics> ref(static_cast<std::size_t>(count));
+      channels[q].compute_records(data, n, hist.ld, 0, count, 0, ref.data());
+      for (std::int64_t r = 0; r < count; ++r) {
+        const RecordStatistics &a = ref[std::size_t(r)], &b = dev[q][std::size_t(r)];
+        SCOPED_TRACE(channels[q].name() + " record " + std::to_string(r));
+        ASSERT_EQ(a.s1, b.s1);
+        ASSERT_EQ(a.s2, b.s2);
+        ASSERT_EQ(a.s3, b.s3);
+        ASSERT_EQ(a.s4, b.s4);
+        ASSERT_EQ(a.max, b.max);
+        ASSERT_EQ(a.min, b.min);
+        ASSERT_EQ(a.up, b.up);
+        ASSERT_EQ(a.down, b.down);
+        ASSERT_EQ(a.acov, b.acov);
+        ASSERT_EQ(a.segments, b.segments);
+        ASSERT_EQ(a.bins.size(), b.bins.size());
+        if (!a.bins.empty()) worst = std::max(worst, welch_ratio(a.bins, b.bins, 256, false));
+        psd_records += !a.bins.empty();
+        acov_records += !a.acov.empty();
+      }
+    }
+    EXPECT_EQ(psd_records, 300 * std::int64_t(channels.size()));
+    EXPECT_EQ(acov_records, 270 * std::int64_t(channels.size()));
+    EXPECT_LT(worst, 1.0);
+    std::printf("%s: worst Welch |cpu - gpu| / bound = %.3g\n", method.c_str(), worst);
+  }
+}
+
+TEST(GpuBackend, RunWithBackendCudaWritesTheCpuAnalysis) {
+  GUSTMC_REQUIRE_GPU();
+  if (!fma_arch()) GTEST_SKIP() << "the device matches the FMA CPU archs";
+  test::TempDir dir;
+  const std::vector<std::string> common = {"output.store=\"statistics\"", "analysis.psd_realizations=0",
+                                           "analysis.acov_realizations=0"};
+  auto with = [&](std::vector<std::string> v, const std::vector<std::string>& more) {
+    v.insert(v.end(), more.begin(), more.end());
+    return v;
+  };
+  auto run = [&](const std::string& name, const std::vector<std::string>& more) {
+    const RunConfig c = analysis_config(dir / name, with(common, more));
+    const auto gen = make_generator(c);
+    return run_with_analysis(c, *gen);
+  };
+  // Dryden: the FMA archs' bits on the device; SoS with K = 64 (one term chunk: the same bits too).
+  const std::vector<std::vector<std::string>> methods = {
+      {"generator.method=\"dryden-beal\""}, {"generator.method=\"sos-reinsch\"", "generator.terms=64"}};
+  std::optional<RunSummary> first_ref;
+  for (std::size_t mi = 0; mi < methods.size(); ++mi) {
+    const std::vector<std::string>& method = methods[mi];
+    SCOPED_TRACE(method[0]);
+    const RunSummary ref = run("cpu" + std::to_string(mi) + ".h5",
+                               with(method, {"generator.backend=\"cpu\"", "output.keep_histories=40"}));
+    if (!first_ref) first_ref = ref;
+    for (const std::int64_t keep : {std::int64_t(0), std::int64_t(40)}) {
+      SCOPED_TRACE("keep_histories " + std::to_string(keep));
+      const std::string name = "cuda" + std::to_string(mi) + "_" + std::to_string(keep) + ".h5";
+      const RunSummary got = run(name, with(method, {"generator.backend=\"cuda\"",
+                                                     "output.keep_histories=" + std::to_string(keep)}));
+      ASSERT_TRUE(ref.analysis && got.analysis);
+      const AnalysisResults &a = *ref.analysis, &b = *got.analysis;
+      EXPECT_EQ(a.realizations, b.realizations);
+      ASSERT_EQ(a.channels.size(), b.channels.size());
+      ASSERT_EQ(a.channels.size(), 4u);  // u, w, delta_nz, q
+      for (std::size_t i = 0; i < a.channels.size(); ++i) {
+        const ChannelResult &x = a.channels[i], &y = b.channels[i];
+        SCOPED_TRACE(x.model.name);
+        EXPECT_EQ(x.sigma_hat, y.sigma_hat);
+        EXPECT_EQ(x.skewness, y.skewness);
+        EXPECT_EQ(x.kurtosis, y.kurtosis);
+        EXPECT_EQ(x.realization_sigma, y.realization_sigma);
+        EXPECT_EQ(x.acov_hat, y.acov_hat);
+        EXPECT_EQ(x.up, y.up);
+        EXPECT_EQ(x.down, y.down);
+        EXPECT_EQ(x.up_count_se, y.up_count_se);
+        EXPECT_EQ(x.record_max, y.record_max);
+        EXPECT_EQ(x.record_min, y.record_min);
+        EXPECT_EQ(x.psd_dof, y.psd_dof);
+        ASSERT_EQ(x.psd_hat.size(), y.psd_hat.size());
+        ASSERT_FALSE(x.psd_hat.empty());
+        EXPECT_LT(welch_ratio(x.psd_hat, y.psd_hat, 256, true), 1.0);
+      }
+      ASSERT_EQ(a.loads.size(), b.loads.size());
+      for (std::size_t i = 0; i < a.loads.size(); ++i) {
+        EXPECT_EQ(a.loads[i].mc_sigma, b.loads[i].mc_sigma);
+        EXPECT_EQ(a.loads[i].mc_a_bar, b.loads[i].mc_a_bar);
+        EXPECT_EQ(a.loads[i].mc_n0_per_s, b.loads[i].mc_n0_per_s);
+        EXPECT_EQ(a.loads[i].mc_design_level, b.loads[i].mc_design_level);
+      }
+      const test::H5File f(dir / name);
+      EXPECT_EQ(f.attr_int("/", "run_realizations"), 600);
+      EXPECT_EQ(f.attr_int("/", "realizations"), keep);
+      EXPECT_EQ(f.attr_int("/", "device_analysis_realizations"), 600 - std::max<std::int64_t>(keep, 1));
+      EXPECT_EQ(got.write.stats.realizations, 600);
+    }
+  }
+  // The PSD bound is not vacuous: another seed's estimate is far outside it.
+  const RunSummary other =
+      run("other.h5", with(methods[0], {"generator.backend=\"cuda\"", "run.seed=99"}));
+  EXPECT_GT(welch_ratio(first_ref->analysis->channels[0].psd_hat, other.analysis->channels[0].psd_hat,
+                        256, true),
+            10.0);
 }
 
 }  // namespace

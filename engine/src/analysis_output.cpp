@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gustmc/cuda_analysis.hpp"
 #include "gustmc/ensemble.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/hdf5_output.hpp"
@@ -238,7 +239,9 @@ RunSummary run_with_analysis(const RunConfig& config, const EnsembleGenerator& g
     out.analysis = analysis.results();
     write_analysis_group(file_id, *out.analysis, "in-situ (gustmc run)");
   };
-  out.write = write_ensemble_hdf5(config, generator, cancel, std::move(progress), extras);
+  out.write = device_analysis_applies(config, generator)  // the CUDA backend's device statistics
+                  ? write_with_device_analysis(config, generator, analysis, cancel, std::move(progress), extras)
+                  : write_ensemble_hdf5(config, generator, cancel, std::move(progress), extras);
   return out;
 }
 

@@ -106,6 +106,8 @@ struct CudaGenerator::Impl {
     bool pending = false;
     bool statistics = false;
     bool device_only = false;
+    CudaChunkConsumer* consumer = nullptr;
+    CudaDeviceChunk chunk;
     std::int64_t c0 = 0, width = 0;
   };
 
@@ -179,6 +181,10 @@ struct CudaGenerator::Impl {
     if (!s.pending) return;
     s.pending = false;
     cu::stream_sync(s.stream.get());
+    if (s.consumer != nullptr) {
+      s.consumer->finished(s.chunk);
+      return;
+    }
     if (s.device_only) return;
     if (!s.statistics) {
       for (std::size_t j = 0; j < comps.size(); ++j) {
@@ -202,7 +208,8 @@ struct CudaGenerator::Impl {
 
   /// The chunk loop shared by generate and generate_statistics.
   void run(std::uint64_t seed, std::uint64_t first, std::int64_t count, const BatchView<float>* out,
-           RecordPartials* partials, int n_levels, bool device_only = false) {
+           RecordPartials* partials, int n_levels, bool device_only = false,
+           CudaChunkConsumer* consumer = nullptr) {
     const std::int64_t padded = round_up(count, 256);
     int next = 0;
     try {
@@ -213,7 +220,17 @@ struct CudaGenerator::Impl {
         const std::int64_t width = std::min(cap, padded - c0);
         enqueue_generate(s, seed, first, c0, width);
         const cu::Stream st = s.stream.get();
-        if (device_only) {
+        if (consumer != nullptr) {
+          s.chunk.slot = static_cast<int>(&s - slots);
+          s.chunk.stream = st;
+          s.chunk.c0 = c0;
+          s.chunk.width = width;
+          s.chunk.valid = std::min(width, count - c0);
+          s.chunk.ld = cap;
+          s.chunk.data.clear();
+          for (std::size_t j = 0; j < comps.size(); ++j) s.chunk.data.push_back(s.out[j].get());
+          consumer->enqueue(s.chunk);
+        } else if (device_only) {
           // kernels only: nothing leaves the device
         } else if (partials == nullptr) {
           for (std::size_t j = 0; j < comps.size(); ++j)
@@ -231,6 +248,7 @@ struct CudaGenerator::Impl {
         s.pending = true;
         s.statistics = partials != nullptr;
         s.device_only = device_only;
+        s.consumer = consumer;
         s.c0 = c0;
         s.width = width;
       }
@@ -246,6 +264,15 @@ struct CudaGenerator::Impl {
         }
       }
       throw backend_error(e);
+    } catch (...) {  // a consumer's own failure (or a cancel): drain the streams, pass it on
+      for (Slot& s : slots) {
+        s.pending = false;
+        try {
+          cu::stream_sync(s.stream.get());
+        } catch (const cu::CudaError&) {
+        }
+      }
+      throw;
     }
   }
 };
@@ -383,6 +410,14 @@ void CudaGenerator::generate_device_only(std::uint64_t seed, std::uint64_t first
   impl_->run(seed, first, count, nullptr, nullptr, 0, true);
 }
 
+void CudaGenerator::generate_on_device(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                                       CudaChunkConsumer& consumer) const {
+  require(count >= 0, "generate.count", static_cast<double>(count), "[0, inf)");
+  if (count == 0) return;
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->run(seed, first, count, nullptr, nullptr, 0, false, &consumer);
+}
+
 void CudaGenerator::generate_statistics(std::uint64_t seed, std::uint64_t first, std::int64_t count,
                                         const std::vector<double>& levels,
                                         RecordPartials* out_per_realization) const {
@@ -439,6 +474,10 @@ void CudaGenerator::generate_statistics(std::uint64_t, std::uint64_t, std::int64
   unavailable("built without CUDA");
 }
 void CudaGenerator::generate_device_only(std::uint64_t, std::uint64_t, std::int64_t) const {
+  unavailable("built without CUDA");
+}
+void CudaGenerator::generate_on_device(std::uint64_t, std::uint64_t, std::int64_t,
+                                       CudaChunkConsumer&) const {
   unavailable("built without CUDA");
 }
 std::vector<Attribute> CudaGenerator::attributes() const { return cpu_->attributes(); }

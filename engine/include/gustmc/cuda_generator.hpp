@@ -41,6 +41,27 @@ struct CudaGeneratorOptions {
 
 using kernels::RecordPartials;
 
+/// One chunk of realizations in device memory, handed to a CudaChunkConsumer (cuda_analysis.cpp).
+struct CudaDeviceChunk {
+  int slot = 0;            ///< 0 or 1: the stream and buffers it lives on (two chunks in flight)
+  void* stream = nullptr;  ///< that slot's cudaStream_t
+  /// Columns [0, width) hold realizations first + c0 + i (width a multiple of 256); the first
+  /// `valid` of them were asked for.
+  std::int64_t c0 = 0, width = 0, valid = 0;
+  std::int64_t ld = 0;             ///< floats between consecutive samples (the chunk capacity)
+  std::vector<const float*> data;  ///< per component (components() order), device [sample][ld]
+};
+
+/// Device-side work on the generated chunks: enqueue() right after a chunk's kernels are queued
+/// (queue more on chunk.stream, e.g. statistics and their copies to pinned memory), finished() once
+/// that stream has drained, in chunk order, before the slot's buffers are reused.
+class CudaChunkConsumer {
+ public:
+  virtual ~CudaChunkConsumer() = default;
+  virtual void enqueue(const CudaDeviceChunk& chunk) = 0;
+  virtual void finished(const CudaDeviceChunk& chunk) = 0;
+};
+
 /// generate() works in chunks of realizations on two CUDA streams: chunk i+1's kernels run while
 /// chunk i is copied (device -> pinned staging -> the caller's buffer). Device and pinned buffers are
 /// allocated once, at construction. Calls are serialized by a mutex (safe from OpenMP threads).
@@ -64,6 +85,11 @@ class CudaGenerator : public EnsembleGenerator {
   /// levels: at most kernels::record_max_levels values >= 0).
   void generate_statistics(std::uint64_t seed, std::uint64_t first, std::int64_t count,
                            const std::vector<double>& levels, RecordPartials* out_per_realization) const;
+
+  /// Realizations [first, first + count) chunk by chunk on the device, each handed to `consumer`
+  /// (histories stay on the device).
+  void generate_on_device(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                          CudaChunkConsumer& consumer) const;
 
   /// Benchmarks: the same chunks through the kernels only (histories stay on the device, discarded).
   void generate_device_only(std::uint64_t seed, std::uint64_t first, std::int64_t count) const;

@@ -1,0 +1,368 @@
+// CudaAnalysis: the per-record statistics of every analysis channel on the device, chunk by chunk
+// of CudaGenerator::generate_on_device (two streams: chunk i's statistics and copies run while
+// chunk i-1's records are converted on the host), and the statistics-only `gustmc run` built on it.
+#include "gustmc/cuda_analysis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <string>
+
+#include "gustmc/cuda_generator.hpp"
+#include "gustmc/error.hpp"
+#include "hdf5_support.hpp"
+
+#if defined(GUSTMC_HAVE_CUDA)
+#include "gustmc/kernels/cuda_analysis_kernels.hpp"
+#include "gustmc/kernels/cuda_memory.hpp"
+#include "gustmc/kernels/cuda_statistics.hpp"
+#endif
+
+namespace gustmc {
+
+namespace cuda_detail {
+
+void assemble_records(const kernels::RecordPartials* partials, int n_levels, const double* bins,
+                      std::int64_t n_bins, std::int64_t psd_cols, std::int64_t segments,
+                      const double* lagged, std::int64_t lags, std::int64_t acov_cols,
+                      std::int64_t n_used, std::int64_t count, RecordStatistics* out) {
+  for (std::int64_t i = 0; i < count; ++i) {
+    RecordStatistics& o = out[i];
+    const kernels::RecordPartials& p = partials[i];
+    o.s1 = p.s1, o.s2 = p.s2, o.s3 = p.s3, o.s4 = p.s4, o.max = p.max, o.min = p.min;
+    o.up.assign(p.up, p.up + n_levels);  // capacity kept: no allocation after the first chunk
+    o.down.assign(p.down, p.down + n_levels);
+    o.bins.clear();
+    o.segments = 0;
+    if (i < psd_cols) {
+      o.bins.resize(std::size_t(n_bins));
+      for (std::int64_t k = 0; k < n_bins; ++k) o.bins[std::size_t(k)] = bins[k * psd_cols + i];
+      o.segments = std::size_t(segments);
+    }
+    o.acov.clear();
+    if (i < acov_cols) {  // the unbiased estimate of compute_records
+      o.acov.resize(std::size_t(lags));
+      for (std::int64_t l = 0; l < lags; ++l)
+        o.acov[std::size_t(l)] = lagged[l * acov_cols + i] / double(n_used - l);
+    }
+  }
+}
+
+}  // namespace cuda_detail
+
+bool device_analysis_applies(const RunConfig& config, const EnsembleGenerator& generator) {
+  return config.analysis.enabled && config.output.store == OutputSettings::Store::statistics &&
+         dynamic_cast<const CudaGenerator*>(&generator) != nullptr;
+}
+
+#if defined(GUSTMC_HAVE_CUDA)
+
+namespace cu = kernels::cuda;
+
+namespace {
+
+/// Records of realizations with run index < limit (limit 0: all) among columns [0, width) of a
+/// chunk whose column 0 is run index `index`.
+std::int64_t limited_columns(std::int64_t limit, std::int64_t index, std::int64_t width) {
+  if (limit == 0) return width;
+  return std::clamp<std::int64_t>(limit - index, 0, width);
+}
+
+Error backend_error(const std::exception& e) {
+  return Error(Errc::backend, "generator.backend", std::string("cuda analysis: ") + e.what());
+}
+
+}  // namespace
+
+struct CudaAnalysis::Impl : CudaChunkConsumer {
+  struct Channel {
+    int component = -1;  // index into the generator's components, or -1: loads output `output`
+    int output = -1;
+    std::int64_t skip = 0, n = 0;  // records are samples [skip, samples): n of them
+    int n_levels = 0;
+    cu::DeviceArray<double> levels;
+    std::int64_t lags = 0, acov_limit = 0, acov_ld = 0;
+    bool psd = false;
+    std::int64_t segment = 0, psd_limit = 0, psd_ld = 0, bins = 0, segments = 0;
+  };
+  struct Slot {
+    std::vector<cu::DeviceArray<float>> loads;  // per output [samples][cap]
+    cu::DeviceArray<RecordPartials> partials;   // [channel][cap]
+    cu::PinnedArray<RecordPartials> partials_host;  // [channel][width]
+    std::vector<cu::DeviceArray<double>> acov, bins;       // per channel [lags|bins][ld]
+    std::vector<cu::PinnedArray<double>> acov_host, bins_host;  // per channel [lags|bins][cols]
+    std::vector<std::unique_ptr<cu::WelchBatch>> welch;    // per channel (plans are per stream)
+    std::vector<std::int64_t> acov_cols, psd_cols;
+  };
+
+  const CudaGenerator* gen = nullptr;
+  std::int64_t samples = 0, cap = 0;
+  std::vector<Channel> ch;
+  Slot slots[2];
+  // loads model on the device
+  int outputs = 0;
+  std::vector<int> inputs;  // generator component index of each model input
+  cu::DeviceArray<double> Phi, G0, G1, C, D;
+  kernels::LtiMatrices mats;
+  // per run
+  std::int64_t index0 = 0;
+  const RecordsSink* sink = nullptr;
+  const std::atomic<bool>* cancel = nullptr;
+  std::vector<std::vector<RecordStatistics>> recs;  // [channel][cap], reused
+  std::vector<const RecordStatistics*> ptrs;
+
+  void enqueue(const CudaDeviceChunk& c) override {
+    Slot& s = slots[c.slot];
+    const std::int64_t index = index0 + c.c0;
+    if (outputs > 0) {
+      cu::LtiDeviceArgs a;
+      a.matrices = mats;
+      for (std::size_t j = 0; j < inputs.size(); ++j) a.in[j] = c.data[std::size_t(inputs[j])];
+      for (int i = 0; i < outputs; ++i) a.out[i] = s.loads[std::size_t(i)].get();
+      a.n_samples = samples;
+      a.ld = c.ld;
+      a.columns = c.width;
+      cu::lti_enqueue(a, c.stream);
+    }
+    const std::size_t W = sizeof(RecordPartials);
+    for (std::size_t q = 0; q < ch.size(); ++q) {
+      const Channel& k = ch[q];
+      const float* x = (k.component >= 0 ? c.data[std::size_t(k.component)]
+                                         : s.loads[std::size_t(k.output)].get()) +
+                       k.skip * c.ld;
+      cu::record_statistics_enqueue(x, k.n, c.ld, c.width, k.levels.get(), k.n_levels,
+                                    s.partials.get() + std::int64_t(q) * cap, c.stream);
+      s.acov_cols[q] = k.lags ? limited_columns(k.acov_limit, index, c.width) : 0;
+      if (s.acov_cols[q] > 0) {
+        cu::lagged_products_enqueue(x, k.n, c.ld, s.acov_cols[q], k.lags, s.acov[q].get(), k.acov_ld,
+                                    c.stream);
+        cu::copy_d2h_2d_async(s.acov_host[q].get(), std::size_t(s.acov_cols[q]) * 8, s.acov[q].get(),
+                              std::size_t(k.acov_ld) * 8, std::size_t(s.acov_cols[q]) * 8,
+                              std::size_t(k.lags), c.stream);
+      }
+      s.psd_cols[q] = k.psd ? limited_columns(k.psd_limit, index, c.width) : 0;
+      if (s.psd_cols[q] > 0) {
+        s.welch[q]->enqueue(x, c.ld, s.psd_cols[q], s.bins[q].get(), k.psd_ld, c.stream);
+        cu::copy_d2h_2d_async(s.bins_host[q].get(), std::size_t(s.psd_cols[q]) * 8, s.bins[q].get(),
+                              std::size_t(k.psd_ld) * 8, std::size_t(s.psd_cols[q]) * 8,
+                              std::size_t(k.bins), c.stream);
+      }
+    }
+    cu::copy_d2h_2d_async(s.partials_host.get(), std::size_t(c.width) * W, s.partials.get(),
+                          std::size_t(cap) * W, std::size_t(c.width) * W, ch.size(), c.stream);
+  }
+
+  void finished(const CudaDeviceChunk& c) override {
+    const Slot& s = slots[c.slot];
+    for (std::size_t q = 0; q < ch.size(); ++q) {
+      const Channel& k = ch[q];
+      cuda_detail::assemble_records(s.partials_host.get() + std::int64_t(q) * c.width, k.n_levels,
+                                    s.bins_host[q].get(), k.bins, s.psd_cols[q], k.segments,
+                                    s.acov_host[q].get(), k.lags, s.acov_cols[q], k.n, c.valid,
+                                    recs[q].data());
+      ptrs[q] = recs[q].data();
+    }
+    (*sink)(index0 + c.c0, c.valid, ptrs);
+    if (cancel != nullptr && cancel->load()) throw Error(Errc::io, "", "interrupted: no output was kept");
+  }
+};
+
+CudaAnalysis::CudaAnalysis(const CudaGenerator& gen, const std::vector<ComponentStatistics>& channels,
+                           const std::optional<LoadsModel>& loads)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.gen = &gen;
+  m.samples = gen.samples();
+  m.cap = gen.chunk_realizations();
+  const std::vector<Component> comps = gen.components();
+  if (loads) {
+    const DiscreteStateSpace& d = loads->discrete;
+    require(d.n_states <= kernels::lti_max_states, "loads", double(d.n_states),
+            "[0, " + std::to_string(kernels::lti_max_states) + "] states on the CUDA backend");
+    require(d.n_outputs <= kernels::lti_max_outputs, "loads", double(d.n_outputs),
+            "[0, " + std::to_string(kernels::lti_max_outputs) + "] outputs on the CUDA backend");
+    require(int(loads->inputs.size()) == d.n_inputs && d.n_inputs <= kernels::lti_max_inputs,
+            "loads.inputs", double(loads->inputs.size()), "one gust component per model input");
+    for (Component g : loads->inputs) {
+      const auto it = std::find(comps.begin(), comps.end(), g);
+      if (it == comps.end()) throw Error(Errc::invalid_input, "loads.inputs", "gust input not generated");
+      m.inputs.push_back(int(it - comps.begin()));
+    }
+    m.outputs = d.n_outputs;
+  }
+  const std::size_t expected = comps.size() + std::size_t(m.outputs);
+  if (channels.size() != expected)
+    throw Error(Errc::invalid_input, "analysis",
+                std::to_string(channels.size()) + " channels for " + std::to_string(expected) +
+                    " (gust components, then loads outputs)");
+  try {
+    if (loads) {
+      const DiscreteStateSpace& d = loads->discrete;
+      auto up = [](cu::DeviceArray<double>& dst, const std::vector<double>& v) {
+        dst = cu::DeviceArray<double>(std::max<std::size_t>(v.size(), 1));
+        if (!v.empty()) cu::copy_h2d(dst.get(), v.data(), v.size() * sizeof(double));
+      };
+      up(m.Phi, d.Phi), up(m.G0, d.Gamma0), up(m.G1, d.Gamma1), up(m.C, d.C), up(m.D, d.D);
+      m.mats = {d.n_states, d.n_inputs, d.n_outputs, m.Phi.get(), m.G0.get(), m.G1.get(), m.C.get(),
+                m.D.get()};
+    }
+    for (std::size_t q = 0; q < channels.size(); ++q) {
+      const ComponentStatistics& cs = channels[q];
+      const StatisticsOptions& o = cs.options();
+      Impl::Channel k;
+      if (q < comps.size()) {
+        if (cs.name() != component_name(comps[q]))
+          throw Error(Errc::invalid_input, "analysis",
+                      "channel " + cs.name() + " is not generator component " +
+                          std::string(component_name(comps[q])));
+        k.component = int(q);
+      } else {
+        k.output = int(q - comps.size());
+      }
+      k.skip = o.skip_samples;
+      k.n = m.samples - k.skip;
+      require(k.n >= 2, "analysis.skip_samples", double(k.skip), "[0, samples - 2]");
+      const std::vector<double>& levels = cs.crossings().levels();
+      require(levels.size() <= std::size_t(kernels::record_max_levels), "analysis.levels_sigma",
+              double(levels.size()),
+              "[0, " + std::to_string(kernels::record_max_levels) + "] levels on the CUDA backend");
+      k.n_levels = int(levels.size());
+      k.levels = cu::DeviceArray<double>(std::max<std::size_t>(levels.size(), 1));
+      if (!levels.empty()) cu::copy_h2d(k.levels.get(), levels.data(), levels.size() * sizeof(double));
+      // compute_records' rules: lags min(max_lag, n - 1) + 1; PSD when n >= welch_segment
+      k.lags = o.max_lag ? std::min<std::int64_t>(std::int64_t(o.max_lag), k.n - 1) + 1 : 0;
+      k.acov_limit = o.acov_realizations;
+      k.acov_ld = k.acov_limit ? std::min(m.cap, k.acov_limit) : m.cap;
+      k.psd = o.welch_segment != 0 && k.n >= std::int64_t(o.welch_segment);
+      k.segment = std::int64_t(o.welch_segment);
+      k.psd_limit = o.psd_realizations;
+      k.psd_ld = k.psd_limit ? std::min(m.cap, k.psd_limit) : m.cap;
+      m.ch.push_back(std::move(k));
+    }
+    const std::size_t C = m.ch.size();
+    for (Impl::Slot& s : m.slots) {
+      for (int i = 0; i < m.outputs; ++i) s.loads.emplace_back(std::size_t(m.samples * m.cap));
+      s.partials = cu::DeviceArray<RecordPartials>(C * std::size_t(m.cap));
+      s.partials_host = cu::PinnedArray<RecordPartials>(C * std::size_t(m.cap));
+      s.acov_cols.assign(C, 0);
+      s.psd_cols.assign(C, 0);
+      for (Impl::Channel& k : m.ch) {
+        const std::size_t acov = k.lags ? std::size_t(k.lags * k.acov_ld) : 0;
+        s.acov.emplace_back(acov);
+        s.acov_host.emplace_back(acov);
+        if (k.psd) {
+          s.welch.push_back(std::make_unique<cu::WelchBatch>(k.segment, k.n, std::min<std::int64_t>(k.psd_ld, 256)));
+          k.bins = s.welch.back()->bins();
+          k.segments = s.welch.back()->segments();
+        } else {
+          s.welch.push_back(nullptr);
+        }
+        const std::size_t bins = k.psd ? std::size_t(k.bins * k.psd_ld) : 0;
+        s.bins.emplace_back(bins);
+        s.bins_host.emplace_back(bins);
+      }
+    }
+  } catch (const cu::CudaError& e) {
+    throw backend_error(e);
+  }
+  m.recs.assign(m.ch.size(), std::vector<RecordStatistics>(std::size_t(m.cap)));
+  m.ptrs.assign(m.ch.size(), nullptr);
+}
+
+CudaAnalysis::~CudaAnalysis() = default;
+
+void CudaAnalysis::run(std::uint64_t seed, std::uint64_t first_realization, std::int64_t first_index,
+                       std::int64_t count, const RecordsSink& sink, const std::atomic<bool>* cancel) {
+  Impl& m = *impl_;
+  m.index0 = first_index;
+  m.sink = &sink;
+  m.cancel = cancel;
+  // The generator converts CudaError into Error(backend) and drains its streams on any failure.
+  m.gen->generate_on_device(seed, first_realization, count, m);
+}
+
+#else  // built without CUDA ------------------------------------------------------------------------
+
+struct CudaAnalysis::Impl {};
+CudaAnalysis::CudaAnalysis(const CudaGenerator&, const std::vector<ComponentStatistics>&,
+                           const std::optional<LoadsModel>&) {
+  throw Error(Errc::invalid_input, "generator.backend", "cuda is unavailable: built without CUDA");
+}
+CudaAnalysis::~CudaAnalysis() = default;
+void CudaAnalysis::run(std::uint64_t, std::uint64_t, std::int64_t, std::int64_t, const RecordsSink&,
+                       const std::atomic<bool>*) {
+  throw Error(Errc::invalid_input, "generator.backend", "cuda is unavailable: built without CUDA");
+}
+
+#endif
+
+EnsembleWriteSummary write_with_device_analysis(const RunConfig& config,
+                                                const EnsembleGenerator& generator,
+                                                EnsembleAnalysis& analysis,
+                                                const std::atomic<bool>* cancel,
+                                                std::function<void(std::int64_t, std::int64_t)> progress,
+                                                const EnsembleWriteExtras& extras) {
+  const auto* gpu = dynamic_cast<const CudaGenerator*>(&generator);
+  if (gpu == nullptr)
+    throw Error(Errc::invalid_input, "generator.backend", "the device analysis needs the cuda backend");
+  const std::int64_t R = config.realizations;
+  // run_ensemble needs one realization at least: the host part is never empty.
+  const std::int64_t head = std::clamp<std::int64_t>(config.output.keep_histories, 1, R);
+  // Plans and device buffers before the file exists: a failure here leaves nothing behind.
+  CudaAnalysis device(*gpu, analysis.channels(), analysis.loads());
+  const std::vector<Component> comps = generator.components();
+  std::vector<ComponentMoments> moments;
+  for (Component c : comps) moments.push_back({c});
+  double device_s = 0;
+
+  RunConfig host = config;
+  host.realizations = head;
+  EnsembleWriteExtras x = extras;
+  x.before_commit = [&](std::int64_t file_id) {
+    const auto t0 = std::chrono::steady_clock::now();
+    device.run(config.seed, config.first_realization + std::uint64_t(head), head, R - head,
+               [&](std::int64_t index, std::int64_t count, const std::vector<const RecordStatistics*>& r) {
+                 analysis.add_records(count, generator.samples(), r);
+                 for (std::size_t j = 0; j < comps.size(); ++j)  // the engine's moments, whole records
+                   for (std::int64_t i = 0; i < count; ++i) {
+                     moments[j].sum += r[j][i].s1;
+                     moments[j].sum_squares += r[j][i].s2;
+                     moments[j].count += generator.samples();
+                   }
+                 if (progress) progress(index + count, R);
+               },
+               cancel);
+    device_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // What write_ensemble_hdf5 recorded for the host part only, now for the whole run.
+    const hid_t file = static_cast<hid_t>(file_id);
+    h5::write_attribute(file, {"run_realizations", R}, false, 0, "output.path");
+    h5::write_attribute(file, {"device_analysis_realizations", R - head}, false, 0, "output.path");
+    for (std::size_t j = 0; j < comps.size(); ++j) {
+      const ComponentStatistics& cs = analysis.channels()[j];
+      h5::Handle ds = h5::checked(H5Dopen2(file, std::string(component_name(comps[j])).c_str(), H5P_DEFAULT),
+                                  H5Dclose, "output.path", "cannot open a component dataset");
+      h5::write_attribute(ds.get(), {"sigma_hat", cs.sigma_hat()}, false, 0, "output.path");
+      h5::write_attribute(ds.get(), {"mean_hat", cs.mean()}, false, 0, "output.path");
+    }
+    if (extras.before_commit) extras.before_commit(file_id);
+  };
+  EnsembleWriteSummary out = write_ensemble_hdf5(
+      host, generator, cancel,
+      [&progress, R](std::int64_t done, std::int64_t) {
+        if (progress) progress(done, R);
+      },
+      x);
+  out.stats.realizations = R;
+  out.stats.wall_s += device_s;
+  out.stats.generate_s += device_s;
+  for (ComponentMoments& m : out.stats.moments)
+    for (const ComponentMoments& d : moments)
+      if (d.component == m.component) {
+        m.sum += d.sum;
+        m.sum_squares += d.sum_squares;
+        m.count += d.count;
+      }
+  return out;
+}
+
+}  // namespace gustmc
