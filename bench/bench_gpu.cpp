@@ -195,8 +195,10 @@ void analysis(benchmark::State& state, const std::string& method, const std::str
   };
   std::uint64_t first = 0;
   auto once = [&] {
+    // first_index 0: every iteration is the start of a run (the PSD / autocovariance limits of
+    // the default variant apply to each)
     if (dev)
-      dev->run(5, first, std::int64_t(first), count, sink);
+      dev->run(5, first, 0, count, sink);
     else
       gpu->generate_device_only(5, first, count);
     first += std::uint64_t(count);
