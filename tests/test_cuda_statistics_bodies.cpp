@@ -18,6 +18,9 @@
 
 #include "gustmc/component_statistics.hpp"
 #include "gustmc/cuda_analysis.hpp"
+#include "gustmc/ensemble_config.hpp"
+#include "gustmc/error.hpp"
+#include "gustmc/run_config.hpp"
 #include "gustmc/kernels/acov_body.hpp"
 #include "gustmc/kernels/lti_body.hpp"
 #include "gustmc/kernels/lti_kernel.hpp"
@@ -281,6 +284,24 @@ TEST(CudaStatisticsBodies, SegmentCountIsTheCpuLoop) {
       EXPECT_EQ(k::welch_segment_count(n, N), c) << n << " " << N;
     }
   EXPECT_NEAR(k::welch_float_fft_error(1024), 4.0e-6, 0.1e-6);
+}
+
+// Without a CUDA generator the statistics-only run keeps the CPU path (run_with_analysis' dispatch),
+// and the device driver refuses a CPU generator with the backend's field.
+TEST(CudaStatisticsBodies, DeviceAnalysisOnlyForTheCudaBackend) {
+  RunSettings st;
+  st.set("run.realizations", std::int64_t{16});
+  st.set("output.store", std::string("statistics"));
+  const RunConfig c = resolve_run_config(st);
+  const auto gen = make_generator(c);  // generator.backend = cpu
+  EXPECT_FALSE(device_analysis_applies(c, *gen));
+  EnsembleAnalysis analysis(c, gen->components(), gen->attributes(), std::nullopt);
+  try {
+    (void)write_with_device_analysis(c, *gen, analysis, nullptr, {}, {});
+    FAIL() << "a CPU generator has no device analysis";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "generator.backend");
+  }
 }
 
 }  // namespace
