@@ -133,15 +133,21 @@ TEST(CudaStatisticsBodies, LtiRecordIsTheCpuResponse) {
   float* outs[3] = {ref.data(), ref.data() + N * kLd, ref.data() + 2 * N * kLd};
   std::vector<double> x(std::size_t(n * kLd), 0.0), next(x.size());
   k::lti_response(s, in, outs, N, kLd, 0, kLd, x.data(), next.data());
-  std::vector<float> dev(ref.size(), -1.0f);
-  for (std::int64_t r = 0; r < kLd; ++r) {
-    const float* ir[2] = {g0.data() + r, g1.data() + r};
-    float* orr[3] = {dev.data() + r, dev.data() + N * kLd + r, dev.data() + 2 * N * kLd + r};
-    k::lti_record(s, ir, orr, N, kLd);
+  // the run-time state count (any model) and the compile-time one (the device's small models)
+  for (const bool fixed : {false, true}) {
+    std::vector<float> dev(ref.size(), -1.0f);
+    for (std::int64_t r = 0; r < kLd; ++r) {
+      const float* ir[2] = {g0.data() + r, g1.data() + r};
+      float* orr[3] = {dev.data() + r, dev.data() + N * kLd + r, dev.data() + 2 * N * kLd + r};
+      if (fixed)
+        k::lti_record<4>(s, ir, orr, N, kLd);
+      else
+        k::lti_record(s, ir, orr, N, kLd);
+    }
+    std::int64_t differ = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) differ += ref[i] != dev[i];  // bitwise: exact floats
+    EXPECT_EQ(differ, 0) << (fixed ? "lti_record<4>" : "lti_record<0>");
   }
-  std::int64_t differ = 0;
-  for (std::size_t i = 0; i < ref.size(); ++i) differ += ref[i] != dev[i];  // bitwise: exact floats
-  EXPECT_EQ(differ, 0);
   EXPECT_GT(std::abs(ref[std::size_t(p * N * kLd - 1)]), 0.0f);  // the response is not trivially zero
 }
 

@@ -31,6 +31,7 @@ __global__ void lagged_products_kernel(const float* x, std::int64_t n, std::int6
   out[l * out_ld + c] = lagged_product_sum<float>(x + c, n, ld, l);
 }
 
+template <int N>
 __global__ void lti_kernel(LtiDeviceArgs a) {
   const std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
   if (c >= a.columns) return;
@@ -38,7 +39,7 @@ __global__ void lti_kernel(LtiDeviceArgs a) {
   float* out[lti_max_outputs];
   for (int j = 0; j < a.matrices.m; ++j) in[j] = a.in[j] + c;
   for (int i = 0; i < a.matrices.p; ++i) out[i] = a.out[i] + c;
-  lti_record(a.matrices, in, out, a.n_samples, a.ld);
+  lti_record<N>(a.matrices, in, out, a.n_samples, a.ld);
 }
 
 // One thread per windowed sample, j fastest: the writes of one segment are contiguous.
@@ -81,7 +82,20 @@ void lti_enqueue(const LtiDeviceArgs& a, Stream s) {
     throw CudaError("lti_enqueue: model of " + std::to_string(a.matrices.n) + " states, " +
                     std::to_string(a.matrices.m) + " inputs, " + std::to_string(a.matrices.p) +
                     " outputs exceeds the device body's limits");
-  lti_kernel<<<blocks_for(a.columns, 64), 64, 0, static_cast<cudaStream_t>(s)>>>(a);
+  // one warp per block: spread the few thousand latency-bound records of a chunk over every SM;
+  // small models with their state count fixed at compile time (state in registers, same bits)
+  const auto st = static_cast<cudaStream_t>(s);
+  const unsigned blocks = blocks_for(a.columns, 32);
+  switch (a.matrices.n) {
+    case 1: lti_kernel<1><<<blocks, 32, 0, st>>>(a); break;
+    case 2: lti_kernel<2><<<blocks, 32, 0, st>>>(a); break;
+    case 3: lti_kernel<3><<<blocks, 32, 0, st>>>(a); break;
+    case 4: lti_kernel<4><<<blocks, 32, 0, st>>>(a); break;
+    case 5: lti_kernel<5><<<blocks, 32, 0, st>>>(a); break;
+    case 6: lti_kernel<6><<<blocks, 32, 0, st>>>(a); break;
+    case 8: lti_kernel<8><<<blocks, 32, 0, st>>>(a); break;
+    default: lti_kernel<0><<<blocks, 32, 0, st>>>(a); break;
+  }
   check_launch("lti_kernel");
 }
 

@@ -25,7 +25,9 @@ void record_statistics_enqueue(const float* x, std::int64_t n_samples, std::int6
   if (n_levels < 0 || n_levels > record_max_levels)
     throw CudaError("record_statistics_enqueue: " + std::to_string(n_levels) + " levels is outside [0, " +
                     std::to_string(record_max_levels) + "]");
-  record_statistics_kernel<<<blocks_for(columns, 128), 128, 0, static_cast<cudaStream_t>(s)>>>(
+  // One warp per block: a chunk holds a few thousand columns, and the per-record loops are
+  // latency-bound, so they are spread over every SM instead of filling a few.
+  record_statistics_kernel<<<blocks_for(columns, 32), 32, 0, static_cast<cudaStream_t>(s)>>>(
       x, n_samples, ld, columns, levels, n_levels, out);
   check_launch("record_statistics_kernel");
 }

@@ -19,29 +19,33 @@ inline constexpr int lti_max_inputs = 6;
 inline constexpr int lti_max_outputs = 16;
 
 /// One record: in[j][k * stride] (j < s.m), out[i][k * stride] (i < s.p), k < n_samples; s.n <=
-/// lti_max_states (checked by the caller at plan time).
+/// lti_max_states (checked by the caller at plan time). States = N when N > 0 (then s.n == N and the
+/// state lives in registers on the device), s.n otherwise; the same operations either way.
+template <int N = 0>
 GUSTMC_HD inline void lti_record(const LtiMatrices& s, const float* const* in, float* const* out,
                                  std::int64_t n_samples, std::int64_t stride) {
-  double x[lti_max_states], next[lti_max_states];
-  for (int i = 0; i < s.n; ++i) x[i] = 0.0;
+  constexpr int cap = N > 0 ? N : lti_max_states;
+  const int n = N > 0 ? N : s.n;
+  double x[cap], next[cap];
+  for (int i = 0; i < n; ++i) x[i] = 0.0;
   for (std::int64_t k = 0; k < n_samples; ++k) {
     for (int i = 0; i < s.p; ++i) {
       double acc = 0.0;
-      for (int j = 0; j < s.n; ++j) acc += s.C[i * s.n + j] * x[j];
+      for (int j = 0; j < n; ++j) acc += s.C[i * n + j] * x[j];
       for (int j = 0; j < s.m; ++j) acc += s.D[i * s.m + j] * double(in[j][k * stride]);
       out[i][k * stride] = static_cast<float>(acc);
     }
     if (k + 1 == n_samples) break;
-    for (int i = 0; i < s.n; ++i) {
+    for (int i = 0; i < n; ++i) {
       double acc = 0.0;
-      for (int j = 0; j < s.n; ++j) acc += s.Phi[i * s.n + j] * x[j];
+      for (int j = 0; j < n; ++j) acc += s.Phi[i * n + j] * x[j];
       for (int j = 0; j < s.m; ++j) {
         const double g0 = in[j][k * stride], g1 = in[j][(k + 1) * stride];
         acc += s.Gamma0[i * s.m + j] * g0 + s.Gamma1[i * s.m + j] * (g1 - g0);
       }
       next[i] = acc;
     }
-    for (int i = 0; i < s.n; ++i) x[i] = next[i];
+    for (int i = 0; i < n; ++i) x[i] = next[i];
   }
 }
 
