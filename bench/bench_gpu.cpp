@@ -16,6 +16,10 @@
 //                                       example airplane's response and its channels), default (the
 //                                       `gustmc run` defaults: PSD of 256 records, autocovariance of 16,
 //                                       loads)
+//   host/records/<variant>              the host half of the device analysis, no device needed:
+//                                       cuda_detail::assemble_records + ComponentStatistics::
+//                                       add_records of one channel, items = records (compare with
+//                                       the device's records/s: realizations x channels / s)
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -210,6 +214,30 @@ void analysis(benchmark::State& state, const std::string& method, const std::str
   state.counters["channels"] = an ? static_cast<double>(an->channels().size()) : 0.0;
 }
 
+/// The host half per chunk of 8192 records of one channel (11 levels; psd: 513 bins each).
+void host_records(benchmark::State& state, bool psd) {
+  const std::int64_t count = 8192, n = 4096, bins = 513, levels = 11;
+  std::vector<RecordPartials> partials(static_cast<std::size_t>(count));
+  for (std::int64_t i = 0; i < count; ++i) {
+    RecordPartials& p = partials[static_cast<std::size_t>(i)];
+    p.s1 = 0.01 * double(i), p.s2 = 4000.0 + double(i), p.s3 = 1, p.s4 = 3e4, p.max = 3, p.min = -3;
+    for (int l = 0; l < levels; ++l) p.up[l] = p.down[l] = 100 - 9 * l;
+  }
+  std::vector<double> bin_sums(static_cast<std::size_t>(psd ? bins * count : 0), 1.0);
+  StatisticsOptions o;
+  o.dx = 4.0;
+  o.welch_segment = psd ? 1024 : 0;
+  for (int l = 0; l < levels; ++l) o.levels.push_back(0.5 * l);
+  ComponentStatistics cs("w", o);
+  std::vector<RecordStatistics> recs(static_cast<std::size_t>(count));
+  for (auto _ : state) {
+    cuda_detail::assemble_records(partials.data(), int(levels), bin_sums.data(), bins, psd ? count : 0, 7,
+                                  nullptr, 0, 0, n, count, recs.data());
+    cs.add_records(recs.data(), count, n);
+  }
+  state.SetItemsProcessed(state.iterations() * count);
+}
+
 void register_all() {
   const std::string shape = "/cuda/R:" + std::to_string(realizations) + "/N:" + std::to_string(samples);
   for (const char* k : {"rotation", "reinsch", "exact-libm", "exact-simd"})
@@ -240,6 +268,8 @@ void register_all() {
   benchmark::RegisterBenchmark("stats/sos-reinsch/float/cuda_in_situ/R:65536/N:5001",
                                [](benchmark::State& s) { e2e(s, true); })
       ->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("host/records/moments", [](benchmark::State& s) { host_records(s, false); });
+  benchmark::RegisterBenchmark("host/records/psd", [](benchmark::State& s) { host_records(s, true); });
   for (const char* m : {"sos-reinsch", "dryden-beal"})
     for (const char* v : {"gen_only", "moments", "psd", "psd_loads", "default"})
       benchmark::RegisterBenchmark(("analysis/" + std::string(m) + "/" + v + "/cuda/R:32768/N:4096").c_str(),

@@ -230,7 +230,7 @@ TEST(CudaStatisticsBodies, WelchBinsWithinTheFloatFftBound) {
 }
 
 // The whole device path but cuFFT, on the CPU: the bodies write the device layouts (partials per
-// record, bins [bin][psd records], lagged sums [lag][acov records]) and cuda_detail::assemble_records
+// record, bins [psd record][bin], lagged sums [acov record][lag]) and cuda_detail::assemble_records
 // (what CudaAnalysis does with the copies) must give compute_records' RecordStatistics, with the
 // PSD / autocovariance limits of the options (20 and 9 of the 32 records).
 TEST(CudaStatisticsBodies, DeviceLayoutsAssembleTheCpuRecords) {
@@ -251,11 +251,11 @@ TEST(CudaStatisticsBodies, DeviceLayoutsAssembleTheCpuRecords) {
     k::record_statistics<float>(xr, m, kLd, levels.data(), int(levels.size()), partials[std::size_t(r)]);
     if (r < psd_cols) {
       const std::vector<double> b = body_bins(xr, m, kLd, N, w);
-      for (std::int64_t q = 0; q < nb; ++q) bins[std::size_t(q * psd_cols + r)] = b[std::size_t(q)];
+      for (std::int64_t q = 0; q < nb; ++q) bins[std::size_t(r * nb + q)] = b[std::size_t(q)];
     }
     if (r < acov_cols)
       for (std::int64_t l = 0; l < lags; ++l)
-        lagged[std::size_t(l * acov_cols + r)] = k::lagged_product_sum(xr, m, kLd, l);
+        lagged[std::size_t(r * lags + l)] = k::lagged_product_sum(xr, m, kLd, l);
   }
   std::vector<RecordStatistics> got(kLd);
   cuda_detail::assemble_records(partials.data(), int(levels.size()), bins.data(), nb, psd_cols, S,

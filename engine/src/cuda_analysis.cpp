@@ -35,15 +35,14 @@ void assemble_records(const kernels::RecordPartials* partials, int n_levels, con
     o.bins.clear();
     o.segments = 0;
     if (i < psd_cols) {
-      o.bins.resize(std::size_t(n_bins));
-      for (std::int64_t k = 0; k < n_bins; ++k) o.bins[std::size_t(k)] = bins[k * psd_cols + i];
+      o.bins.assign(bins + i * n_bins, bins + (i + 1) * n_bins);
       o.segments = std::size_t(segments);
     }
     o.acov.clear();
     if (i < acov_cols) {  // the unbiased estimate of compute_records
       o.acov.resize(std::size_t(lags));
       for (std::int64_t l = 0; l < lags; ++l)
-        o.acov[std::size_t(l)] = lagged[l * acov_cols + i] / double(n_used - l);
+        o.acov[std::size_t(l)] = lagged[i * lags + l] / double(n_used - l);
     }
   }
 }
@@ -81,16 +80,16 @@ struct CudaAnalysis::Impl : CudaChunkConsumer {
     std::int64_t skip = 0, n = 0;  // records are samples [skip, samples): n of them
     int n_levels = 0;
     cu::DeviceArray<double> levels;
-    std::int64_t lags = 0, acov_limit = 0, acov_ld = 0;
+    std::int64_t lags = 0, acov_limit = 0, acov_max = 0;  // *_max: records per chunk at most
     bool psd = false;
-    std::int64_t segment = 0, psd_limit = 0, psd_ld = 0, bins = 0, segments = 0;
+    std::int64_t segment = 0, psd_limit = 0, psd_max = 0, bins = 0, segments = 0;
   };
   struct Slot {
     std::vector<cu::DeviceArray<float>> loads;  // per output [samples][cap]
     cu::DeviceArray<RecordPartials> partials;   // [channel][cap]
     cu::PinnedArray<RecordPartials> partials_host;  // [channel][width]
-    std::vector<cu::DeviceArray<double>> acov, bins;       // per channel [lags|bins][ld]
-    std::vector<cu::PinnedArray<double>> acov_host, bins_host;  // per channel [lags|bins][cols]
+    std::vector<cu::DeviceArray<double>> acov, bins;  // per channel [record][lag | bin]
+    std::vector<cu::PinnedArray<double>> acov_host, bins_host;
     std::vector<std::unique_ptr<cu::WelchBatch>> welch;    // per channel (plans are per stream)
     std::vector<std::int64_t> acov_cols, psd_cols;
   };
@@ -134,18 +133,15 @@ struct CudaAnalysis::Impl : CudaChunkConsumer {
                                     s.partials.get() + std::int64_t(q) * cap, c.stream);
       s.acov_cols[q] = k.lags ? limited_columns(k.acov_limit, index, c.width) : 0;
       if (s.acov_cols[q] > 0) {
-        cu::lagged_products_enqueue(x, k.n, c.ld, s.acov_cols[q], k.lags, s.acov[q].get(), k.acov_ld,
-                                    c.stream);
-        cu::copy_d2h_2d_async(s.acov_host[q].get(), std::size_t(s.acov_cols[q]) * 8, s.acov[q].get(),
-                              std::size_t(k.acov_ld) * 8, std::size_t(s.acov_cols[q]) * 8,
-                              std::size_t(k.lags), c.stream);
+        cu::lagged_products_enqueue(x, k.n, c.ld, s.acov_cols[q], k.lags, s.acov[q].get(), c.stream);
+        const std::size_t bytes = std::size_t(s.acov_cols[q] * k.lags) * 8;  // [record][lag]
+        cu::copy_d2h_2d_async(s.acov_host[q].get(), bytes, s.acov[q].get(), bytes, bytes, 1, c.stream);
       }
       s.psd_cols[q] = k.psd ? limited_columns(k.psd_limit, index, c.width) : 0;
       if (s.psd_cols[q] > 0) {
-        s.welch[q]->enqueue(x, c.ld, s.psd_cols[q], s.bins[q].get(), k.psd_ld, c.stream);
-        cu::copy_d2h_2d_async(s.bins_host[q].get(), std::size_t(s.psd_cols[q]) * 8, s.bins[q].get(),
-                              std::size_t(k.psd_ld) * 8, std::size_t(s.psd_cols[q]) * 8,
-                              std::size_t(k.bins), c.stream);
+        s.welch[q]->enqueue(x, c.ld, s.psd_cols[q], s.bins[q].get(), c.stream);
+        const std::size_t bytes = std::size_t(s.psd_cols[q] * k.bins) * 8;  // [record][bin]
+        cu::copy_d2h_2d_async(s.bins_host[q].get(), bytes, s.bins[q].get(), bytes, bytes, 1, c.stream);
       }
     }
     cu::copy_d2h_2d_async(s.partials_host.get(), std::size_t(c.width) * W, s.partials.get(),
@@ -232,11 +228,11 @@ CudaAnalysis::CudaAnalysis(const CudaGenerator& gen, const std::vector<Component
       // compute_records' rules: lags min(max_lag, n - 1) + 1; PSD when n >= welch_segment
       k.lags = o.max_lag ? std::min<std::int64_t>(std::int64_t(o.max_lag), k.n - 1) + 1 : 0;
       k.acov_limit = o.acov_realizations;
-      k.acov_ld = k.acov_limit ? std::min(m.cap, k.acov_limit) : m.cap;
+      k.acov_max = k.acov_limit ? std::min(m.cap, k.acov_limit) : m.cap;
       k.psd = o.welch_segment != 0 && k.n >= std::int64_t(o.welch_segment);
       k.segment = std::int64_t(o.welch_segment);
       k.psd_limit = o.psd_realizations;
-      k.psd_ld = k.psd_limit ? std::min(m.cap, k.psd_limit) : m.cap;
+      k.psd_max = k.psd_limit ? std::min(m.cap, k.psd_limit) : m.cap;
       m.ch.push_back(std::move(k));
     }
     const std::size_t C = m.ch.size();
@@ -247,17 +243,17 @@ CudaAnalysis::CudaAnalysis(const CudaGenerator& gen, const std::vector<Component
       s.acov_cols.assign(C, 0);
       s.psd_cols.assign(C, 0);
       for (Impl::Channel& k : m.ch) {
-        const std::size_t acov = k.lags ? std::size_t(k.lags * k.acov_ld) : 0;
+        const std::size_t acov = k.lags ? std::size_t(k.lags * k.acov_max) : 0;
         s.acov.emplace_back(acov);
         s.acov_host.emplace_back(acov);
         if (k.psd) {
-          s.welch.push_back(std::make_unique<cu::WelchBatch>(k.segment, k.n, std::min<std::int64_t>(k.psd_ld, 256)));
+          s.welch.push_back(std::make_unique<cu::WelchBatch>(k.segment, k.n, std::min<std::int64_t>(k.psd_max, 256)));
           k.bins = s.welch.back()->bins();
           k.segments = s.welch.back()->segments();
         } else {
           s.welch.push_back(nullptr);
         }
-        const std::size_t bins = k.psd ? std::size_t(k.bins * k.psd_ld) : 0;
+        const std::size_t bins = k.psd ? std::size_t(k.bins * k.psd_max) : 0;
         s.bins.emplace_back(bins);
         s.bins_host.emplace_back(bins);
       }

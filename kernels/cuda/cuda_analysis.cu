@@ -21,14 +21,15 @@ void check_fft(cufftResult r, const char* what) {
   if (r != CUFFT_SUCCESS) throw CudaError(std::string(what) + ": cuFFT error " + std::to_string(int(r)));
 }
 
-// Columns on x (coalesced reads of one sample row), lags on y.
+// Columns on x (coalesced reads of one sample row), lags on y; out[c * lags + l] (record-major:
+// the host takes each record's lags as one contiguous run).
 __global__ void lagged_products_kernel(const float* x, std::int64_t n, std::int64_t ld,
-                                       std::int64_t columns, std::int64_t lag0, double* out,
-                                       std::int64_t out_ld) {
+                                       std::int64_t columns, std::int64_t lag0, std::int64_t lags,
+                                       double* out) {
   const std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
   const std::int64_t l = lag0 + blockIdx.y;
   if (c >= columns) return;
-  out[l * out_ld + c] = lagged_product_sum<float>(x + c, n, ld, l);
+  out[c * lags + l] = lagged_product_sum<float>(x + c, n, ld, l);
 }
 
 template <int N>
@@ -54,23 +55,25 @@ __global__ void welch_gather_kernel(const float* x, std::int64_t ld, std::int64_
   out[i] = welch_windowed_sample<float>(x + c, ld, window, segment, s, j);
 }
 
+// One thread per (record, bin), bins fastest: reads of a segment's spectrum and writes of the
+// record's sums out[c * bins + k] are both contiguous across the warp.
 __global__ void welch_bins_kernel(const float* spectra, std::int64_t columns, std::int64_t segments,
-                                  std::int64_t bins, double* out, std::int64_t out_ld) {
-  const std::int64_t c = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
-  const std::int64_t k = blockIdx.y;
-  if (c >= columns) return;
-  out[k * out_ld + c] = welch_bin_sum(spectra + 2 * c * segments * bins, segments, bins, k);
+                                  std::int64_t bins, double* out) {
+  const std::int64_t i = blockIdx.x * static_cast<std::int64_t>(blockDim.x) + threadIdx.x;
+  if (i >= columns * bins) return;
+  const std::int64_t c = i / bins, k = i - c * bins;
+  out[i] = welch_bin_sum(spectra + 2 * c * segments * bins, segments, bins, k);
 }
 
 }  // namespace
 
 void lagged_products_enqueue(const float* x, std::int64_t n, std::int64_t ld, std::int64_t columns,
-                             std::int64_t lags, double* out, std::int64_t out_ld, Stream s) {
+                             std::int64_t lags, double* out, Stream s) {
   if (columns <= 0 || lags <= 0) return;
   if (lags > n) throw CudaError("lagged_products_enqueue: " + std::to_string(lags) + " lags is outside [1, n]");
   for (std::int64_t l0 = 0; l0 < lags; l0 += 65535) {  // grid.y <= 65535
     const dim3 grid(blocks_for(columns, 128), static_cast<unsigned>(std::min<std::int64_t>(65535, lags - l0)));
-    lagged_products_kernel<<<grid, 128, 0, static_cast<cudaStream_t>(s)>>>(x, n, ld, columns, l0, out, out_ld);
+    lagged_products_kernel<<<grid, 128, 0, static_cast<cudaStream_t>(s)>>>(x, n, ld, columns, l0, lags, out);
     check_launch("lagged_products_kernel");
   }
 }
@@ -118,7 +121,7 @@ WelchBatch::WelchBatch(std::int64_t segment, std::int64_t n, std::int64_t batch_
   m.bins = segment / 2 + 1;
   m.batch = batch_records;
   if (segment < 8 || segment % 2 != 0 || m.segments <= 0 || batch_records <= 0 ||
-      m.bins > 65535 || m.batch * m.segments > (std::int64_t(1) << 30) / segment)
+      m.batch * m.segments > (std::int64_t(1) << 30) / segment)
     throw CudaError("WelchBatch: segment " + std::to_string(segment) + ", record " + std::to_string(n) +
                     ", batch " + std::to_string(batch_records) + " is not a valid batched Welch plan");
   // The window of WelchPsd (welch_psd.cpp): computed in double, rounded to float once.
@@ -145,7 +148,7 @@ std::int64_t WelchBatch::bins() const noexcept { return impl_->bins; }
 std::int64_t WelchBatch::batch_records() const noexcept { return impl_->batch; }
 
 void WelchBatch::enqueue(const float* x, std::int64_t ld, std::int64_t columns, double* bins_out,
-                         std::int64_t out_ld, Stream s) const {
+                         Stream s) const {
   const Impl& m = *impl_;
   const auto st = static_cast<cudaStream_t>(s);
   check_fft(cufftSetStream(m.plan, st), "cufftSetStream");
@@ -159,8 +162,8 @@ void WelchBatch::enqueue(const float* x, std::int64_t ld, std::int64_t columns, 
     // unused transforms: computed and never read).
     check_fft(cufftExecR2C(m.plan, m.in.get(), reinterpret_cast<cufftComplex*>(m.spectra.get())),
               "cufftExecR2C");
-    const dim3 grid(blocks_for(w, 128), static_cast<unsigned>(m.bins));
-    welch_bins_kernel<<<grid, 128, 0, st>>>(m.spectra.get(), w, m.segments, m.bins, bins_out + c0, out_ld);
+    welch_bins_kernel<<<blocks_for(w * m.bins, 256), 256, 0, st>>>(m.spectra.get(), w, m.segments,
+                                                                    m.bins, bins_out + c0 * m.bins);
     check_launch("welch_bins_kernel");
   }
 }

@@ -31,10 +31,11 @@ class CudaGenerator;
 
 namespace cuda_detail {
 /// The host half of the device analysis: records [0, count) of one channel from what comes back
-/// over PCIe, in the layouts the device writes them: partials[i] (record_statistics_body),
-/// bins[k * psd_cols + i] for records i < psd_cols (Welch bin sums, `segments` per record),
-/// lagged[l * acov_cols + i] for records i < acov_cols (lagged-product sums, divided here by
-/// n_used - l as compute_records does). Records past psd_cols / acov_cols get empty bins / acov.
+/// over PCIe, in the layouts the device writes them (record-major, so that each record's values
+/// are one contiguous run): partials[i] (record_statistics_body), bins[i * n_bins + k] for records
+/// i < psd_cols (Welch bin sums, `segments` per record), lagged[i * lags + l] for records
+/// i < acov_cols (lagged-product sums, divided here by n_used - l as compute_records does).
+/// Records past psd_cols / acov_cols get empty bins / acov.
 void assemble_records(const kernels::RecordPartials* partials, int n_levels, const double* bins,
                       std::int64_t n_bins, std::int64_t psd_cols, std::int64_t segments,
                       const double* lagged, std::int64_t lags, std::int64_t acov_cols,

@@ -12,9 +12,9 @@
 
 namespace gustmc::kernels::cuda {
 
-/// out[l * out_ld + c] = lagged_product_sum(column c, lag l) for c < columns, l < lags (<= n).
+/// out[c * lags + l] = lagged_product_sum(column c, lag l) for c < columns, l < lags (<= n).
 void lagged_products_enqueue(const float* x, std::int64_t n, std::int64_t ld, std::int64_t columns,
-                             std::int64_t lags, double* out, std::int64_t out_ld, Stream s);
+                             std::int64_t lags, double* out, Stream s);
 
 /// One thread per realization column: lti_record over columns [0, columns). Matrices and the in/out
 /// rows are device pointers; m <= lti_max_inputs, p <= lti_max_outputs, n <= lti_max_states.
@@ -38,9 +38,8 @@ class WelchBatch {
   std::int64_t segments() const noexcept;  ///< per record
   std::int64_t bins() const noexcept;      ///< segment / 2 + 1
   std::int64_t batch_records() const noexcept;
-  /// bins_out[k * out_ld + c] = welch bin sum k of column c of x (device, [n][ld]), c < columns.
-  void enqueue(const float* x, std::int64_t ld, std::int64_t columns, double* bins_out,
-               std::int64_t out_ld, Stream s) const;
+  /// bins_out[c * bins() + k] = welch bin sum k of column c of x (device, [n][ld]), c < columns.
+  void enqueue(const float* x, std::int64_t ld, std::int64_t columns, double* bins_out, Stream s) const;
 
  private:
   struct Impl;
