@@ -74,6 +74,9 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
     auto wants_acov = [&](std::int64_t r) {
       return lags && (opt_.acov_realizations == 0 || first_index + r < opt_.acov_realizations);
     };
+    auto wants_psd = [&](std::int64_t r) {
+      return opt_.psd_realizations == 0 || first_index + r < opt_.psd_realizations;
+    };
     kernels::GroupStatisticsArgs g;
     g.base = base + r0;
     g.n = n;
@@ -88,7 +91,8 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
     g.lags = lags;
     kernels::group_statistics(arch, g);
     std::size_t segments = 0;
-    if (do_psd) {
+    const bool group_psd = do_psd && wants_psd(r0);
+    if (group_psd) {
       std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
       segments = welch_.block_sums(base + r0, std::size_t(n), ld, std::size_t(m), bin_buf.data());
     }
@@ -102,9 +106,10 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
         o.up[i] = up[i * kGroup + std::size_t(g)];
         o.down[i] = down[i * kGroup + std::size_t(g)];
       }
-      o.segments = segments;
       o.bins.clear();
-      if (do_psd) {
+      o.segments = 0;
+      if (group_psd && wants_psd(r0 + g)) {
+        o.segments = segments;
         o.bins.resize(bins);
         for (std::size_t b = 0; b < bins; ++b) o.bins[b] = bin_buf[b * std::size_t(m) + std::size_t(g)];
       }

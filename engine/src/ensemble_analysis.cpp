@@ -312,6 +312,7 @@ EnsembleAnalysis::EnsembleAnalysis(const RunConfig& config, const std::vector<Co
     for (double h : levels_sigma) o.levels.push_back(h * m.sigma_expected);
     o.skip_samples = m.skip_samples;
     o.acov_realizations = config.analysis.acov_realizations;
+    o.psd_realizations = config.analysis.psd_realizations;
     stats_.emplace_back(m.name, std::move(o));
   }
 }
@@ -407,6 +408,16 @@ void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const B
     for (int i = 0; i < p; ++i) stats_[ch++].add_block(outs[std::size_t(i)], block.n_samples, block.ld, count);
     if (loads_sink_) loads_sink_(row, count, outs, block.ld);
   }
+  realizations_ += count;
+}
+
+void EnsembleAnalysis::add_records(std::int64_t count, std::int64_t n_samples,
+                                   const std::vector<const RecordStatistics*>& records) {
+  if (records.size() != stats_.size())
+    throw Error(Errc::invalid_input, "analysis",
+                std::to_string(records.size()) + " channels of records for " +
+                    std::to_string(stats_.size()) + " channels");
+  for (std::size_t ch = 0; ch < stats_.size(); ++ch) stats_[ch].add_records(records[ch], count, n_samples);
   realizations_ += count;
 }
 

@@ -127,6 +127,10 @@ const std::vector<ConfigKey> kKeys = {
     {"analysis.acov_realizations", K::integer, "16",
      "autocovariance from the first N realizations (it costs max_lag + 1 multiply-adds per "
      "sample); 0 = all"},
+    {"analysis.psd_realizations", K::integer, "256",
+     "Welch PSD from the first N realizations (its FFTs cost more than the generation of the "
+     "fast kernels; 256 records of 25,000 samples already give 12,000 segments, a 1 % standard "
+     "error per bin); 0 = all"},
     {"analysis.flight_length_ft", K::number, "0.0",
      "flight length for P(level exceeded in a flight) [ft]; 0 = the record length"},
 
@@ -655,6 +659,9 @@ RunConfig resolve_run_config(const RunSettings& settings) {
   an.acov_realizations = r.integer("analysis.acov_realizations");
   require(an.acov_realizations >= 0, "analysis.acov_realizations",
           static_cast<double>(an.acov_realizations), "[0, inf) (0 = all)");
+  an.psd_realizations = r.integer("analysis.psd_realizations");
+  require(an.psd_realizations >= 0, "analysis.psd_realizations",
+          static_cast<double>(an.psd_realizations), "[0, inf) (0 = all)");
   an.flight_length_ft = r.number("analysis.flight_length_ft");
   require(std::isfinite(an.flight_length_ft) && an.flight_length_ft >= 0,
           "analysis.flight_length_ft", an.flight_length_ft, "[0, inf) ft");

@@ -22,6 +22,9 @@ struct StatisticsOptions {
   /// Autocovariance from the first N realizations only (0: all): it costs max_lag + 1
   /// multiply-adds per sample, more than everything else together, and converges long before.
   std::int64_t acov_realizations = 0;
+  /// Welch PSD from the first N realizations only (0: all): batched FFTs of 50 %-overlapping
+  /// segments cost ~5 log2(segment) flops per sample, more than the fast generators.
+  std::int64_t psd_realizations = 0;
 };
 
 /// What one record contributes; computed anywhere (any thread), merged in realization order.
@@ -52,6 +55,7 @@ class ComponentStatistics {
   void add_records(const RecordStatistics* records, std::int64_t count, std::int64_t n_samples);
 
   const std::string& name() const noexcept { return name_; }
+  const StatisticsOptions& options() const noexcept { return opt_; }
   std::int64_t realizations() const noexcept { return static_cast<std::int64_t>(sigma_r_.size()); }
   std::int64_t samples_per_realization() const noexcept { return n_used_; }
   /// Moments about zero (the processes are zero-mean by construction): sigma-hat = sqrt(S2/N),

@@ -131,6 +131,16 @@ class EnsembleAnalysis final : public BlockSink {
   void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                     const BatchView<float>& block) override;
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
+  /// Records computed elsewhere (the CUDA backend's device reduction), merged as write_block
+  /// merges its own: records[ch][i] is channel ch's record of realization realizations() + i,
+  /// i < count, each of n_samples samples (before the channel's skip_samples). What a record must
+  /// hold is in channels()[ch].options() (levels; Welch bins for the first psd_realizations,
+  /// autocovariance for the first acov_realizations, empty otherwise).
+  void add_records(std::int64_t count, std::int64_t n_samples,
+                   const std::vector<const RecordStatistics*>& records);
+  /// One per channel: the gust components (in the order given), then the loads outputs.
+  const std::vector<ComponentStatistics>& channels() const noexcept { return stats_; }
+  std::int64_t realizations() const noexcept { return realizations_; }
   AnalysisResults results() const;
   const std::optional<LoadsModel>& loads() const noexcept { return loads_; }
 

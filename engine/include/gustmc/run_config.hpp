@@ -108,6 +108,7 @@ struct AnalysisSettings {
   std::int64_t welch_segment = 1024;  ///< samples per Welch segment (Hann, 50 % overlap); 0 = no PSD
   std::int64_t max_lag = 256;         ///< autocovariance lags [samples]
   std::int64_t acov_realizations = 16;  ///< autocovariance from the first N realizations; 0 = all
+  std::int64_t psd_realizations = 256;  ///< Welch PSD from the first N realizations; 0 = all
   double flight_length_ft = 0;        ///< exceedance-within-a-flight length; 0 = the record length
 };
 
