@@ -12,6 +12,7 @@
 
 #include "bench_support.hpp"
 #include "gustmc/analysis_output.hpp"
+#include "gustmc/component_statistics.hpp"
 #include "gustmc/ensemble.hpp"
 #include "gustmc/ensemble_analysis.hpp"
 #include "gustmc/ensemble_config.hpp"
@@ -104,7 +105,37 @@ void analysis_setup(benchmark::State& st, bool loads) {
   }
 }
 
+// One channel's statistics pass alone (ComponentStatistics::compute_records, one thread) over a
+// block already in memory, by part: what each statistic costs per sample, beside the generators'
+// per-sample cost (bench_sos, bench_dryden).
+enum class Part { moments, crossings, psd, acov };
+void statistics_pass(benchmark::State& st, Part part) {
+  const RunConfig c = config("sos-rotation", false);
+  const auto gen = make_generator(c);
+  constexpr std::int64_t R = 64;
+  EnsembleBuffer buf(*gen, R);
+  generate_parallel(*gen, c.seed, 0, R, buf.view());
+  StatisticsOptions o;
+  o.dx = c.dx_ft;
+  o.welch_segment = part == Part::psd ? 1024 : 0;
+  o.max_lag = part == Part::acov ? 256 : 0;
+  if (part != Part::moments)
+    for (double h : c.analysis.levels_sigma) o.levels.push_back(h * 3.0);
+  if (part == Part::psd || part == Part::acov) o.levels.clear();
+  ComponentStatistics cs(Component::u, o);
+  std::vector<RecordStatistics> rec(R);
+  const BatchView<float> v = buf.view();
+  for (auto _ : st)
+    cs.compute_records(v[Component::u], v.n_samples, v.ld, 0, R, 0, rec.data());
+  st.SetItemsProcessed(st.iterations() * R * v.n_samples);
+}
+
 }  // namespace
+
+BENCHMARK_CAPTURE(statistics_pass, moments, Part::moments)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(statistics_pass, moments_and_11_levels, Part::crossings)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(statistics_pass, moments_and_psd_1024, Part::psd)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(statistics_pass, moments_and_acov_256, Part::acov)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_CAPTURE(analysis_setup, gusts, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(analysis_setup, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -2,60 +2,186 @@
 // the 16 lanes with fixed trip counts: the compiler vectorizes them with the TU's arch flags.
 #pragma once
 #include <algorithm>
+#include <type_traits>
+#include <xsimd/xsimd.hpp>
 
 #include "gustmc/kernels/group_statistics.hpp"
 
 namespace gustmc::kernels {
+namespace group_detail {
+
+/// D::size floats at p widened to doubles (exact).
+template <class Arch>
+inline xsimd::batch<double, Arch> load_widened(const float* p) {
+  if constexpr (std::is_base_of_v<xsimd::avx512f, Arch>)
+    return _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p));  // maskz: no GCC 12 -Wmaybe-uninitialized
+  else if constexpr (std::is_base_of_v<xsimd::avx, Arch>)
+    return _mm256_cvtps_pd(_mm_loadu_ps(p));
+  else
+    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
+}
+
+/// The per-lane sums of x, x^2, x^3, x^4 (double: v = x, v2 = v v, s3 += v2 v, s4 += v2 v2, in
+/// sample order) and the extremes of 16 lanes, in registers. Written with xsimd: GCC 12 leaves
+/// the same plain loops over 16 lanes scalar, with the sums in memory (5x slower).
+template <class Arch>
+struct Moments {
+  using F = xsimd::batch<float, Arch>;
+  using D = xsimd::batch<double, Arch>;
+  static constexpr int G = statistics_group;
+  static constexpr int NF = G / int(F::size), ND = G / int(D::size);
+  D s1[ND], s2[ND], s3[ND], s4[ND];
+  F mx[NF], mn[NF];
+  explicit Moments(const float* first_row) {
+    for (int j = 0; j < ND; ++j) s1[j] = s2[j] = s3[j] = s4[j] = D(0.0);
+    for (int j = 0; j < NF; ++j) mx[j] = mn[j] = F::load_unaligned(first_row + j * F::size);
+  }
+  void store(const GroupStatisticsArgs& a) const {
+    for (int j = 0; j < ND; ++j) {
+      s1[j].store_unaligned(a.s1 + j * D::size);
+      s2[j].store_unaligned(a.s2 + j * D::size);
+      s3[j].store_unaligned(a.s3 + j * D::size);
+      s4[j].store_unaligned(a.s4 + j * D::size);
+    }
+    for (int j = 0; j < NF; ++j) {
+      mx[j].store_unaligned(a.max + j * F::size);
+      mn[j].store_unaligned(a.min + j * F::size);
+    }
+  }
+};
+
+template <class Arch>
+inline void moments(const float* base, std::int64_t rows, std::int64_t ld, Moments<Arch>& m) {
+  using F = typename Moments<Arch>::F;
+  using D = typename Moments<Arch>::D;
+  for (std::int64_t k = 0; k < rows; ++k) {
+    const float* row = base + k * ld;
+    for (int j = 0; j < Moments<Arch>::NF; ++j) {
+      const F f = F::load_unaligned(row + j * F::size);
+      m.mx[j] = xsimd::select(m.mx[j] < f, f, m.mx[j]);  // std::max(mx, f)
+      m.mn[j] = xsimd::select(f < m.mn[j], f, m.mn[j]);  // std::min(mn, f)
+    }
+    for (int j = 0; j < Moments<Arch>::ND; ++j) {
+      const D v = load_widened<Arch>(row + j * D::size), v2 = v * v;
+      m.s1[j] += v;
+      m.s2[j] += v2;
+      m.s3[j] += v2 * v;
+      m.s4[j] += v2 * v2;
+    }
+  }
+}
+
+/// Adds to a.up / a.down[level][16] the crossings of +-levels[level] between samples k and k + 1,
+/// k in [k0, k1) (k1 - k0 <= 2^24: the counts are kept exactly in float lanes, in registers). With
+/// ge_k = (x_k >= y): x_k < y <= x_{k+1} is !ge_k & ge_{k+1} (the data are never NaN), so each
+/// sample is compared once per sign.
+template <class Arch>
+inline void crossings(const GroupStatisticsArgs& a, int level, std::int64_t k0, std::int64_t k1) {
+  using F = xsimd::batch<float, Arch>;
+  constexpr int G = statistics_group;
+  constexpr int NF = G / int(F::size);
+  if (k1 <= k0) return;
+  const F y(a.levels[level]), ny(-a.levels[level]), one(1.0f);
+  F up[NF], down[NF];
+  xsimd::batch_bool<float, Arch> ge[NF], le[NF];
+  for (int j = 0; j < NF; ++j) {
+    const F p = F::load_unaligned(a.base + k0 * a.ld + j * F::size);
+    ge[j] = p >= y;
+    le[j] = p <= ny;
+    up[j] = down[j] = F(0.0f);
+  }
+  for (std::int64_t k = k0; k < k1; ++k) {
+    const float* next = a.base + (k + 1) * a.ld;
+    for (int j = 0; j < NF; ++j) {
+      const F q = F::load_unaligned(next + j * F::size);
+      const auto ge_q = q >= y, le_q = q <= ny;
+      up[j] = xsimd::select(ge_q & !ge[j], up[j] + one, up[j]);
+      down[j] = xsimd::select(le_q & !le[j], down[j] + one, down[j]);
+      ge[j] = ge_q;
+      le[j] = le_q;
+    }
+  }
+  for (int j = 0; j < NF; ++j) {
+    alignas(64) float u[F::size], d[F::size];
+    up[j].store_aligned(u);
+    down[j].store_aligned(d);
+    for (int g = 0; g < int(F::size); ++g) {
+      a.up[level * G + j * int(F::size) + g] += std::int32_t(u[g]);
+      a.down[level * G + j * int(F::size) + g] += std::int32_t(d[g]);
+    }
+  }
+}
+
+/// a.lagged[l][g] = sum_{k < n - l} x_k x_{k+l} (double, k ascending): the samples in tiles of
+/// kRows rows (the tile and the lags beyond it, ~80 KiB, stay in L2), four lags at a time with
+/// their sums in registers.
+template <class Arch>
+inline void lagged_products(const GroupStatisticsArgs& a) {
+  using D = xsimd::batch<double, Arch>;
+  constexpr int G = statistics_group;
+  constexpr int ND = G / int(D::size);
+  constexpr int B = 4;
+  constexpr std::int64_t kRows = 1024;
+  for (std::int64_t l = 0; l < a.lags; ++l)
+    for (int g = 0; g < G; ++g) a.lagged[l * G + g] = 0.0;
+  for (std::int64_t t0 = 0; t0 < a.n; t0 += kRows) {
+    const std::int64_t t1 = std::min(a.n, t0 + kRows);
+    for (std::int64_t l0 = 0; l0 < a.lags; l0 += B) {
+      const int nb = int(std::min<std::int64_t>(B, a.lags - l0));
+      D acc[B][ND];
+      for (int b = 0; b < nb; ++b)
+        for (int j = 0; j < ND; ++j) acc[b][j] = D::load_unaligned(a.lagged + (l0 + b) * G + j * D::size);
+      auto add = [&](std::int64_t k, int b) {
+        const float* row = a.base + k * a.ld;
+        const float* other = row + (l0 + b) * a.ld;
+        for (int j = 0; j < ND; ++j)
+          acc[b][j] += load_widened<Arch>(row + j * D::size) * load_widened<Arch>(other + j * D::size);
+      };
+      // k < n - (l0 + nb - 1): every lag of the block; then the shorter lags' remaining k, in order.
+      const std::int64_t k_all = std::max(t0, std::min(t1, a.n - (l0 + nb - 1)));
+      if (nb == B) {
+        for (std::int64_t k = t0; k < k_all; ++k) {
+          const float* row = a.base + k * a.ld;
+          D x[ND];
+          for (int j = 0; j < ND; ++j) x[j] = load_widened<Arch>(row + j * D::size);
+          const float* other = row + l0 * a.ld;
+          for (int b = 0; b < B; ++b, other += a.ld)
+            for (int j = 0; j < ND; ++j) acc[b][j] += x[j] * load_widened<Arch>(other + j * D::size);
+        }
+      } else {
+        for (std::int64_t k = t0; k < k_all; ++k)
+          for (int b = 0; b < nb; ++b) add(k, b);
+      }
+      for (int b = 0; b < nb; ++b) {
+        for (std::int64_t k = k_all; k < std::min(t1, a.n - (l0 + b)); ++k) add(k, b);
+        for (int j = 0; j < ND; ++j) acc[b][j].store_unaligned(a.lagged + (l0 + b) * G + j * D::size);
+      }
+    }
+  }
+}
+
+}  // namespace group_detail
 
 template <class Arch>
 void GroupStatistics::operator()(Arch, const GroupStatisticsArgs& a) const {
   constexpr int G = statistics_group;
-  double s1[G] = {}, s2[G] = {}, s3[G] = {}, s4[G] = {};
-  float mx[G], mn[G];
-  for (int g = 0; g < G; ++g) mx[g] = mn[g] = a.base[g];
+  // The samples go in tiles of kTile rows (kTile x 64 B = 16 KiB, held in L1): first the moments
+  // over the tile, then one sweep of the tile per level with that level's 2 x 16 counters in
+  // registers. (One sweep over all levels per sample keeps 2 n_levels counter vectors live, more
+  // than the registers hold: they went to memory at every sample, 4x slower.)
+  constexpr std::int64_t kTile = 256;
+  group_detail::Moments<Arch> m(a.base);
   for (int i = 0; i < a.n_levels; ++i)
     for (int g = 0; g < G; ++g) a.up[i * G + g] = a.down[i * G + g] = 0;
-  for (std::int64_t k = 0; k < a.n; ++k) {
-    const float* row = a.base + k * a.ld;
-    for (int g = 0; g < G; ++g) {
-      const double v = row[g], v2 = v * v;
-      s1[g] += v;
-      s2[g] += v2;
-      s3[g] += v2 * v;
-      s4[g] += v2 * v2;
-      mx[g] = std::max(mx[g], row[g]);
-      mn[g] = std::min(mn[g], row[g]);
-    }
-    if (k + 1 == a.n) break;
-    const float* next = row + a.ld;
-    for (int i = 0; i < a.n_levels; ++i) {
-      const float y = a.levels[i];
-      std::int32_t* u = a.up + i * G;
-      std::int32_t* d = a.down + i * G;
-      for (int g = 0; g < G; ++g) {
-        const float p = row[g], q = next[g];
-        u[g] += (p < y) & (q >= y);
-        d[g] += (p > -y) & (q <= -y);
-      }
-    }
+  for (std::int64_t t0 = 0; t0 < a.n; t0 += kTile) {
+    const std::int64_t t1 = std::min(a.n, t0 + kTile);
+    group_detail::moments(a.base + t0 * a.ld, t1 - t0, a.ld, m);
+    // Crossings between samples k and k + 1, k in [t0, t1) (the last tile stops at n - 1).
+    const std::int64_t k_end = std::min(t1, a.n - 1);
+    for (int i = 0; i < a.n_levels; ++i) group_detail::crossings<Arch>(a, i, t0, k_end);
   }
-  for (int g = 0; g < G; ++g) {
-    a.s1[g] = s1[g], a.s2[g] = s2[g], a.s3[g] = s3[g], a.s4[g] = s4[g];
-    a.max[g] = mx[g], a.min[g] = mn[g];
-  }
-  if (a.lagged) {
-    for (std::int64_t l = 0; l < a.lags; ++l)
-      for (int g = 0; g < G; ++g) a.lagged[l * G + g] = 0.0;
-    for (std::int64_t k = 0; k < a.n; ++k) {
-      const float* row = a.base + k * a.ld;
-      const std::int64_t lmax = std::min(a.lags, a.n - k);
-      for (std::int64_t l = 0; l < lmax; ++l) {
-        const float* other = row + l * a.ld;
-        double* acc = a.lagged + l * G;
-        for (int g = 0; g < G; ++g) acc[g] += double(row[g]) * double(other[g]);
-      }
-    }
-  }
+  m.store(a);
+  if (a.lagged) group_detail::lagged_products<Arch>(a);
 }
 
 }  // namespace gustmc::kernels

@@ -1,0 +1,143 @@
+// The group statistics kernel (kernels/group_statistics_impl.hpp: explicit SIMD moments, tiled
+// crossings with float counters, register-blocked lagged products) on every arch this CPU runs,
+// against the definitions written as plain scalar loops: identical bits (moments and lagged sums
+// in double in sample order, counts exact), for lengths that are not multiples of the tiles (256
+// rows, 1024 rows, 4 lags) and levels that fall on sample values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/kernels/group_statistics.hpp"
+
+using namespace gustmc::kernels;
+
+namespace {
+
+constexpr int G = statistics_group;
+
+struct Reference {
+  double s1[G] = {}, s2[G] = {}, s3[G] = {}, s4[G] = {};
+  float max[G], min[G];
+  std::vector<std::int32_t> up, down;
+  std::vector<double> lagged;
+};
+
+Reference reference(const std::vector<float>& x, std::int64_t n, std::int64_t ld,
+                    const std::vector<float>& levels, std::int64_t lags) {
+  Reference r;
+  r.up.assign(levels.size() * G, 0);
+  r.down.assign(levels.size() * G, 0);
+  r.lagged.assign(std::size_t(lags) * G, 0.0);
+  for (int g = 0; g < G; ++g) {
+    r.max[g] = r.min[g] = x[std::size_t(g)];
+    for (std::int64_t k = 0; k < n; ++k) {
+      const float f = x[std::size_t(k * ld + g)];
+      const double v = f, v2 = v * v;
+      r.s1[g] += v;
+      r.s2[g] += v2;
+      r.s3[g] += v2 * v;
+      r.s4[g] += v2 * v2;
+      r.max[g] = std::max(r.max[g], f);
+      r.min[g] = std::min(r.min[g], f);
+      if (k + 1 < n) {
+        const float q = x[std::size_t((k + 1) * ld + g)];
+        for (std::size_t i = 0; i < levels.size(); ++i) {
+          r.up[i * G + std::size_t(g)] += (f < levels[i]) & (q >= levels[i]);
+          r.down[i * G + std::size_t(g)] += (f > -levels[i]) & (q <= -levels[i]);
+        }
+      }
+    }
+    for (std::int64_t l = 0; l < lags; ++l)
+      for (std::int64_t k = 0; k + l < n; ++k)
+        r.lagged[std::size_t(l * G + g)] +=
+            double(x[std::size_t(k * ld + g)]) * double(x[std::size_t((k + l) * ld + g)]);
+  }
+  return r;
+}
+
+TEST(GroupStatistics, EveryArchGivesTheDefinitionsBitForBit) {
+  const std::int64_t ld = 48;  // 16 lanes used of 48, the rest must not be read into the results
+  std::mt19937 rng(20261214);
+  std::normal_distribution<float> normal(0.0f, 1.5f);
+  const std::vector<float> levels = {0.0f, 0.5f, 1.0f, 1.5f, 3.0f, 4.5f};
+  for (std::int64_t n : {2, 3, 255, 256, 257, 1023, 1024 + 37, 2 * 1024 + 255}) {
+    std::vector<float> x(std::size_t(n * ld));
+    for (float& v : x) v = normal(rng);
+    // Samples exactly on a level (x = y counts as reached: x_k < y <= x_{k+1}).
+    for (std::int64_t k = 5; k < n; k += 7) x[std::size_t(k * ld + (k % G))] = levels[std::size_t(k % 6)];
+    for (std::int64_t k = 3; k < n; k += 11) x[std::size_t(k * ld + (k % G))] = -levels[std::size_t(k % 6)];
+    for (std::int64_t lags : {std::int64_t(0), std::int64_t(1), std::int64_t(7), std::min<std::int64_t>(n, 13)}) {
+      const Reference ref = reference(x, n, ld, levels, lags);
+      for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
+        if (!cpu_arch_available(arch)) continue;
+        double s1[G], s2[G], s3[G], s4[G];
+        float mx[G], mn[G];
+        std::vector<std::int32_t> up(levels.size() * G, -1), down(levels.size() * G, -1);
+        std::vector<double> lagged(std::size_t(lags) * G, -1.0);
+        GroupStatisticsArgs a;
+        a.base = x.data();
+        a.n = n;
+        a.ld = ld;
+        a.levels = levels.data();
+        a.n_levels = int(levels.size());
+        a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4, a.max = mx, a.min = mn;
+        a.up = up.data();
+        a.down = down.data();
+        a.lagged = lags ? lagged.data() : nullptr;
+        a.lags = lags;
+        group_statistics(arch, a);
+        SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " n " << n << " lags " << lags);
+        for (int g = 0; g < G; ++g) {
+          EXPECT_EQ(s1[g], ref.s1[g]);
+          EXPECT_EQ(s2[g], ref.s2[g]);
+          EXPECT_EQ(s3[g], ref.s3[g]);
+          EXPECT_EQ(s4[g], ref.s4[g]);
+          EXPECT_EQ(mx[g], ref.max[g]);
+          EXPECT_EQ(mn[g], ref.min[g]);
+        }
+        EXPECT_EQ(up, ref.up);
+        EXPECT_EQ(down, ref.down);
+        EXPECT_EQ(lagged, ref.lagged);
+      }
+    }
+  }
+}
+
+// A test that can fail: the crossings at 0 of a record that alternates sign every sample are n - 1
+// transitions, half up and half down; a kernel that compared with > instead of >= or dropped the
+// last pair of a tile would miss some.
+TEST(GroupStatistics, AlternatingRecordCountsEveryCrossing) {
+  const std::int64_t n = 256 * 3 + 1, ld = G;
+  std::vector<float> x(std::size_t(n * ld));
+  for (std::int64_t k = 0; k < n; ++k)
+    for (int g = 0; g < G; ++g) x[std::size_t(k * ld + g)] = (k + g) % 2 ? 1.0f : -1.0f;
+  const float level = 0.0f;
+  for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
+    if (!cpu_arch_available(arch)) continue;
+    double s[4][G];
+    float mx[G], mn[G];
+    std::int32_t up[G], down[G];
+    GroupStatisticsArgs a;
+    a.base = x.data();
+    a.n = n;
+    a.ld = ld;
+    a.levels = &level;
+    a.n_levels = 1;
+    a.s1 = s[0], a.s2 = s[1], a.s3 = s[2], a.s4 = s[3], a.max = mx, a.min = mn;
+    a.up = up;
+    a.down = down;
+    group_statistics(arch, a);
+    for (int g = 0; g < G; ++g) {
+      // 768 transitions: lanes starting at -1 go up first (384 up, 384 down), others down first.
+      EXPECT_EQ(up[g], 384) << g;
+      EXPECT_EQ(down[g], 384) << g;
+      EXPECT_EQ(s[1][g], double(n));
+    }
+  }
+}
+
+}  // namespace
