@@ -134,7 +134,8 @@ for b in gpu["benchmarks"]:
     r = b.get("items_per_second", 0.0)
     unit = {"sos": "term-samples/s", "noise": "values/s", "dryden": "samples/s",
             "e2e": "samples/s to host", "stats": "samples/s (in situ)",
-            "analysis": "gust samples/s (device analysis)"}.get(name.split("/")[0], "items/s")
+            "analysis": "gust samples/s (device analysis)",
+            "host": "records/s (host half, 1 thread)"}.get(name.split("/")[0], "items/s")
     frac = b.get("frac_fp32_fma_peak")
     kern = name.split("/")[1] if name.startswith("sos/") and "/float/" in name else None
     c = cpu_rate.get(kern) if kern else None
