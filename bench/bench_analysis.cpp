@@ -22,15 +22,16 @@ using namespace gustmc;
 
 namespace {
 
-RunConfig config(const std::string& method, bool loads) {
+RunConfig config(const std::string& method, bool loads, std::int64_t realizations = 512,
+                 double length_ft = 100000.0) {
   RunSettings s;
   s.set("generator.method", method);
   if (method.rfind("dryden-", 0) == 0) {  // the Dryden filters; q, r by the MIL-F-8785C filters
     s.set("turbulence.model", std::string("dryden"));
     s.set("generator.rate_method", std::string("filter"));
   }
-  s.set("run.realizations", std::int64_t{512});
-  s.set("run.length_ft", 100000.0);  // 25,000 samples
+  s.set("run.realizations", realizations);
+  s.set("run.length_ft", length_ft);  // 100,000 ft: 25,000 samples
   s.set("loads.model", std::string(loads ? "example-747" : "none"));
   s.set("output.store", std::string("statistics"));
   s.set("output.fsync", false);
@@ -71,6 +72,30 @@ void in_situ_exceedance(benchmark::State& st, const std::string& method) {
   RunConfig c = config(method, false);
   c.analysis.welch_segment = 0;
   c.analysis.max_lag = 0;
+  const auto gen = make_generator(c);
+  for (auto _ : st) run_with_analysis(c, *gen);
+  std::filesystem::remove(c.output.path);
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
+// A study-sized ensemble (4096 realizations x 12,500 samples x u v w p q r), where the set-up and
+// the PSD / autocovariance subsets (analysis.psd_realizations = 256, acov_realizations = 16) are
+// small parts, as in the 10^5 x 10^6 study: generation alone against the whole in-situ
+// analysis in the same run.
+constexpr std::int64_t kStudyRealizations = 4096;
+constexpr double kStudyLength = 50000.0;
+void generate_only_study(benchmark::State& st, const std::string& method) {
+  const RunConfig c = config(method, false, kStudyRealizations, kStudyLength);
+  const auto gen = make_generator(c);
+  const std::int64_t block = auto_block_realizations(*gen, 1, 0);
+  EnsembleBuffer buf(*gen, block);
+  for (auto _ : st)
+    for (std::int64_t r0 = 0; r0 < c.realizations; r0 += block)
+      generate_parallel(*gen, c.seed, std::uint64_t(r0), std::min(block, c.realizations - r0), buf.view());
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+void in_situ_study(benchmark::State& st, const std::string& method) {
+  const RunConfig c = config(method, false, kStudyRealizations, kStudyLength);
   const auto gen = make_generator(c);
   for (auto _ : st) run_with_analysis(c, *gen);
   std::filesystem::remove(c.output.path);
@@ -145,7 +170,15 @@ BENCHMARK_CAPTURE(in_situ_exceedance, sos_rotation, std::string("sos-rotation"))
 BENCHMARK_CAPTURE(in_situ, sos_rotation_loads, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_exceedance, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_exceedance, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(analysis_only, gusts, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(analysis_only, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_study, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_study, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_study, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_study, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_study, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_study, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -94,6 +94,43 @@ TEST(AnalysisRun, InSituEqualsAnalyzeOfTheStoredFile) {
   EXPECT_EQ(g.attr_string("/analysis", "source"), "gustmc analyze");
 }
 
+// The statistics of a block prepared granule by granule from contiguous copies (as run_ensemble's
+// per-thread buffers deliver them), in any order, equal those computed by write_block alone; the
+// loads histories handed on are the same values.
+TEST(AnalysisRun, PreparedGranulesEqualTheWholeBlock) {
+  TempDir dir;
+  const RunConfig c = small(dir / "a.h5");
+  const auto gen = make_generator(c);
+  const std::int64_t rows = 48;  // the block buffer (40 realizations used)
+  EnsembleBuffer block(*gen, rows);
+  generate_parallel(*gen, c.seed, 0, c.realizations, block.view());
+  std::vector<float> loads_whole, loads_granules;
+  auto sink_into = [&](std::vector<float>& dst) {
+    return [&dst, &c](std::int64_t, std::int64_t count, const std::vector<float*>& o, std::int64_t ld) {
+      for (const float* p : o)
+        for (std::int64_t k = 0; k < c.samples; ++k) dst.insert(dst.end(), p + k * ld, p + k * ld + count);
+    };
+  };
+  EnsembleAnalysis whole(c, gen->components(), gen->attributes(), make_loads_model(c));
+  whole.set_loads_history_sink(sink_into(loads_whole));
+  whole.write_block(0, c.realizations, block.view());
+  EnsembleAnalysis parts(c, gen->components(), gen->attributes(), make_loads_model(c));
+  parts.set_loads_history_sink(sink_into(loads_granules));
+  EnsembleBuffer granule(*gen, 16);
+  for (std::int64_t r0 : {32, 0, 16}) {  // out of order, the last one partial (8 of 16)
+    const std::int64_t r1 = std::min<std::int64_t>(c.realizations, r0 + 16);
+    const BatchView<float> b = block.view(), g = granule.view();
+    for (Component comp : gen->components())
+      for (std::int64_t k = 0; k < c.samples; ++k)
+        std::copy(b[comp] + k * b.ld + r0, b[comp] + k * b.ld + r0 + 16, g[comp] + k * g.ld);
+    parts.prepare_granule(0, rows, r0, r1, g);
+  }
+  parts.write_block(0, c.realizations, block.view());
+  expect_same(whole.results(), parts.results());
+  EXPECT_EQ(loads_whole, loads_granules);
+  EXPECT_THROW(parts.prepare_granule(48, rows, 40, 56, granule.view()), Error);
+}
+
 TEST(AnalysisRun, LoadsHistoriesAreTheResponseOfTheStoredGusts) {
   TempDir dir;
   const RunConfig c = small(dir / "a.h5");

@@ -321,12 +321,14 @@ struct EnsembleAnalysis::Slot {
   std::int64_t row = -1;  // -1: free
   std::vector<std::vector<RecordStatistics>> records;  // [channel][realization in block]
   std::vector<float> loads;                            // response histories [output][sample][ld]
+  std::int64_t ld = 0;                                 // realizations the slot holds
   std::int64_t prepared = 0;
 };
 
 EnsembleAnalysis::~EnsembleAnalysis() = default;
 
-EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, const BatchView<float>& block) {
+EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_t rows,
+                                                   std::int64_t n_samples) {
   std::lock_guard lock(slots_mutex_);
   Slot* free = nullptr;
   for (auto& s : slots_) {
@@ -336,15 +338,16 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, const Batch
   if (!free) free = slots_.emplace_back(std::make_unique<Slot>()).get();
   free->row = row;
   free->prepared = 0;
+  free->ld = rows;
   free->records.resize(stats_.size());
-  for (auto& r : free->records) r.resize(std::size_t(block.ld));
-  if (loads_) free->loads.assign(std::size_t(loads_->system.n_outputs * block.n_samples * block.ld), 0.0f);
+  for (auto& r : free->records) r.resize(std::size_t(rows));
+  if (loads_) free->loads.assign(std::size_t(loads_->system.n_outputs * n_samples * rows), 0.0f);
   return *free;
 }
 
 void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                                     const BatchView<float>& block) {
-  Slot& s = slot_for(row, block);
+  Slot& s = slot_for(row, block.ld, block.n_samples);
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
@@ -367,6 +370,46 @@ void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::i
   s.prepared += end - begin;
 }
 
+void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                                       std::int64_t end, const BatchView<float>& granule) {
+  const std::int64_t m = end - begin;
+  if (begin < 0 || end > rows || m <= 0)
+    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
+  Slot& s = slot_for(row, rows, granule.n_samples);
+  std::size_t ch = 0;
+  for (Component c : components_) {
+    if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
+    stats_[ch].compute_records(granule[c], granule.n_samples, granule.ld, 0, m, row + begin,
+                               s.records[ch].data() + begin);
+    ++ch;
+  }
+  if (loads_) {
+    // The response of the granule in a buffer of the granule's shape (its statistics read it
+    // there); copied into the block-shaped slot only for the /loads histories.
+    const int p = loads_->system.n_outputs;
+    const std::size_t per = std::size_t(granule.n_samples * granule.ld);
+    thread_local std::vector<float> buf;
+    if (buf.size() < per * std::size_t(p)) buf.resize(per * std::size_t(p));
+    std::vector<float*> outs;
+    for (int i = 0; i < p; ++i) outs.push_back(buf.data() + std::size_t(i) * per);
+    run_loads_response_range(*loads_, granule, 0, m, outs.data());
+    for (int i = 0; i < p; ++i) {
+      stats_[ch].compute_records(outs[std::size_t(i)], granule.n_samples, granule.ld, 0, m,
+                                 row + begin, s.records[ch].data() + begin);
+      ++ch;
+      if (loads_sink_) {
+        const std::int64_t ld = s.ld;
+        float* dst = s.loads.data() + std::size_t(i) * std::size_t(granule.n_samples * ld) + begin;
+        const float* src = outs[std::size_t(i)];
+        for (std::int64_t k = 0; k < granule.n_samples; ++k)
+          std::copy(src + k * granule.ld, src + k * granule.ld + m, dst + k * ld);
+      }
+    }
+  }
+  std::lock_guard lock(slots_mutex_);
+  s.prepared += m;
+}
+
 void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) {
   Slot* prepared = nullptr;
   {
@@ -378,11 +421,11 @@ void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const B
     for (std::size_t ch = 0; ch < stats_.size(); ++ch)
       stats_[ch].add_records(prepared->records[ch].data(), count, block.n_samples);
     if (loads_ && loads_sink_) {
-      const std::size_t per = std::size_t(block.n_samples * block.ld);
+      const std::size_t per = std::size_t(block.n_samples * prepared->ld);
       std::vector<float*> outs;
       for (int i = 0; i < loads_->system.n_outputs; ++i)
         outs.push_back(prepared->loads.data() + std::size_t(i) * per);
-      loads_sink_(row, count, outs, block.ld);
+      loads_sink_(row, count, outs, prepared->ld);
     }
     realizations_ += count;
     std::lock_guard lock(slots_mutex_);

@@ -130,6 +130,12 @@ class EnsembleAnalysis final : public BlockSink {
   /// them in order. Without prepare_rows (gustmc analyze), write_block computes everything.
   void prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                     const BatchView<float>& block) override;
+  /// The same from a view of realizations [begin, end) alone (lane i = realization row + begin
+  /// + i, any ld; lanes readable up to end - begin rounded up to 16) of a block of at most `rows`
+  /// realizations: run_ensemble's per-thread granule buffers, whose contiguous rows make the
+  /// statistics pass 2-3x cheaper than the block's.
+  void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                       const BatchView<float>& granule);
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
   /// Records computed elsewhere (the CUDA backend's device reduction), merged as write_block
   /// merges its own: records[ch][i] is channel ch's record of realization realizations() + i,
@@ -152,7 +158,7 @@ class EnsembleAnalysis final : public BlockSink {
   std::optional<LoadsModel> loads_;
   std::vector<float> load_buffer_;
   struct Slot;  // the per-record results of one block in flight (prepare_rows -> write_block)
-  Slot& slot_for(std::int64_t row, const BatchView<float>& block);
+  Slot& slot_for(std::int64_t row, std::int64_t rows, std::int64_t n_samples);
   std::mutex slots_mutex_;
   std::vector<std::unique_ptr<Slot>> slots_;
   std::int64_t realizations_ = 0;
