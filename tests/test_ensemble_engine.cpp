@@ -9,6 +9,7 @@
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "gustmc/ensemble.hpp"
@@ -325,6 +326,104 @@ TEST(RunEnsemble, RowDestinationsGetTheRowsAndTheFusedMomentsKeepTheirBits) {
                 << block << " " << threads << " r " << r;
       }
     }
+}
+
+/// A sink that never reads the block: rows through row_destination, prepare_granule checked
+/// against the pattern (lane i = realization row + begin + i) and counted, the block's values
+/// ignored. prepare_rows must not be called.
+struct GranuleSink final : BlockSink {
+  GranuleSink(std::int64_t rows, std::int64_t samples, std::vector<Component> comps,
+              std::uint64_t seed, std::uint64_t first)
+      : samples(samples), comps(std::move(comps)), seed(seed), first(first),
+        data(this->comps.size() * rows * samples, -99.0f), prepared(rows, 0) {}
+  bool reads_block() const override { return false; }
+  float* row_destination(std::int64_t row, std::int64_t, std::int64_t r, Component c) override {
+    const auto it = std::find(comps.begin(), comps.end(), c);
+    const std::int64_t rows = static_cast<std::int64_t>(prepared.size());
+    if (it == comps.end() || row + r >= rows) return nullptr;
+    return data.data() + ((it - comps.begin()) * rows + row + r) * samples;
+  }
+  void prepare_rows(std::int64_t, std::int64_t, std::int64_t, const BatchView<float>&) override {
+    prepare_rows_called = true;
+  }
+  void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                       const BatchView<float>& g) override {
+    bool ok = end > begin && end <= rows && g.n_samples == samples;
+    for (Component c : comps)
+      for (std::int64_t n = 0; n < g.n_samples; ++n)
+        for (std::int64_t i = 0; i < end - begin; ++i)
+          ok &= g[c][n * g.ld + i] ==
+                pattern_value(seed, c, first + static_cast<std::uint64_t>(row + begin + i), n);
+    std::lock_guard lock(mutex);
+    values_ok &= ok;
+    for (std::int64_t r = begin; r < end; ++r) ++prepared[static_cast<std::size_t>(row + r)];
+  }
+  void write_block(std::int64_t row, std::int64_t count, const BatchView<float>&) override {
+    std::lock_guard lock(mutex);
+    for (std::int64_t r = row; r < row + count; ++r)
+      before_write &= prepared[static_cast<std::size_t>(r)] == 1;
+  }
+  std::int64_t samples;
+  std::vector<Component> comps;
+  std::uint64_t seed, first;
+  std::vector<float> data;
+  std::vector<int> prepared;
+  std::mutex mutex;
+  bool values_ok = true, before_write = true, prepare_rows_called = false;
+};
+
+TEST(RunEnsemble, SinksThatDoNotReadTheBlockGetGranulesAndTheSameBits) {
+  // 41 samples (two 16 x 16 tiles and a tail), 77 realizations (a partial last granule).
+  const std::int64_t R = 77, N = 41;
+  const PatternEnsemble g(kComps, N, 5.0, 16);
+  for (std::int64_t block : {16, 20, 77})
+    for (int threads : {1, 2, 3}) {
+      GranuleSink granules(R, N, kComps, 9, 5);
+      CaptureSink plain(R, N, kComps);
+      EnsembleRunOptions o;
+      o.seed = 9;
+      o.first_realization = 5;
+      o.realizations = R;
+      o.block_realizations = block;
+      o.threads = threads;
+      const EnsembleRunStats a = run_ensemble(g, o, granules), b = run_ensemble(g, o, plain);
+      EXPECT_FALSE(granules.prepare_rows_called);
+      EXPECT_TRUE(granules.values_ok) << block << " " << threads;
+      EXPECT_TRUE(granules.before_write) << block << " " << threads;
+      EXPECT_TRUE(std::all_of(granules.prepared.begin(), granules.prepared.end(),
+                              [](int n) { return n == 1; }));
+      for (std::size_t c = 0; c < kComps.size(); ++c) {
+        EXPECT_EQ(a.moments[c].sum, b.moments[c].sum) << block << " " << threads;
+        EXPECT_EQ(a.moments[c].sum_squares, b.moments[c].sum_squares) << block << " " << threads;
+        for (std::int64_t r = 0; r < R; ++r)
+          for (std::int64_t n = 0; n < N; ++n)
+            ASSERT_EQ(granules.data[(c * R + r) * N + n], plain.at(c, r, n))
+                << block << " " << threads << " r " << r;
+      }
+    }
+}
+
+TEST(RunEnsemble, ProgressOnTheCallingThreadAfterEachBlockWritten) {
+  const PatternEnsemble g(kComps, 8, 5.0, 16);
+  CaptureSink sink(100, 8, kComps);
+  EnsembleRunOptions o;
+  o.realizations = 100;
+  o.block_realizations = 16;
+  o.threads = 2;
+  const auto caller = std::this_thread::get_id();
+  bool on_caller = true;
+  std::vector<std::int64_t> done;
+  o.progress = [&](std::int64_t d, std::int64_t) {
+    on_caller &= std::this_thread::get_id() == caller;
+    // Called after a block is written: the sink holds every row reported.
+    EXPECT_GE(static_cast<std::int64_t>(sink.calls.size()) * 16, std::min<std::int64_t>(d, 96));
+    done.push_back(d);
+  };
+  run_ensemble(g, o, sink);
+  EXPECT_TRUE(on_caller);
+  ASSERT_FALSE(done.empty());
+  EXPECT_EQ(done.back(), 100);
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
 }
 
 TEST(AutoBlock, WholeChunksAndEnoughWorkPerThread) {

@@ -228,6 +228,21 @@ void write_pattern_blocks(Hdf5EnsembleWriter& w, const std::vector<Component>& c
         w.prepare_rows(row, r, std::min(sizes[b], r + 7), buf.view());
     } else if (prepared[b] == 2) {  // half of it only: write_block must redo the rest
       w.prepare_rows(row, 0, sizes[b] / 2, buf.view());
+    } else if (prepared[b] == 3) {
+      // From 16-realization granule buffers, last granule first, as run_ensemble hands them out
+      // when no sink reads the block; then the block is overwritten, so that a write_block that
+      // read it would store -7.
+      EnsembleBuffer granule(gen, 16);
+      for (std::int64_t r0 = (sizes[b] - 1) / 16 * 16; r0 >= 0; r0 -= 16) {
+        const std::int64_t r1 = std::min(sizes[b], r0 + 16);
+        for (Component c : comps)
+          for (std::int64_t n = 0; n < 125; ++n)
+            for (std::int64_t i = 0; i < r1 - r0; ++i)
+              granule.view()[c][n * granule.view().ld + i] = buf.at(c, n, r0 + i);
+        w.prepare_granule(row, sizes[b], r0, r1, granule.view());
+      }
+      for (Component c : comps)
+        std::fill(buf.view()[c], buf.view()[c] + 125 * buf.view().ld, -7.0f);
     }
     w.write_block(row, sizes[b], buf.view());
     row += sizes[b];
@@ -294,6 +309,25 @@ TEST(Hdf5Output, BlocksAcrossChunkBoundariesPreparedInPartsOrNotAtAll) {
     const std::string path = dir / name;
     Hdf5EnsembleWriter w(pattern_writer(path, comps));
     write_pattern_blocks(w, comps, splits[i], prep[i]);
+    w.commit();
+    expect_pattern(path, comps);
+  }
+}
+
+TEST(Hdf5Output, PreparedFromGranulesTheBlockIsNotRead) {
+  TempDir dir;
+  const std::vector<Component> comps{Component::u, Component::q};
+  const Hdf5EnsembleWriter probe(pattern_writer(dir / "probe.h5", comps));
+  EXPECT_FALSE(probe.reads_block());
+  // Whole chunks (direct writes), a chunk split across blocks (HDF5's chunk cache) and the edge.
+  const std::vector<std::vector<std::int64_t>> splits{{128, 22}, {50, 100}, {150}};
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    std::string name = "g";  // built by += : GCC 12 warns (-Wrestrict) on "g" + std::string
+    name += std::to_string(i);
+    name += ".h5";
+    const std::string path = dir / name;
+    Hdf5EnsembleWriter w(pattern_writer(path, comps));
+    write_pattern_blocks(w, comps, splits[i], std::vector<int>(splits[i].size(), 3));
     w.commit();
     expect_pattern(path, comps);
   }

@@ -12,6 +12,7 @@
 #include <new>
 #include <numeric>
 #include <thread>
+#include <sys/mman.h>
 #include <time.h>
 
 #include "gustmc/error.hpp"
@@ -38,46 +39,41 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// sum1[r] = sum over n of x[n][r], sum2[r] = sum of x^2 (float64, in sample order) for
-/// r in [r0, r1) (a granule, just generated).
-void realization_moments(const float* x, std::int64_t ld, std::int64_t n_samples, std::int64_t r0,
-                         std::int64_t r1, double* sum1, double* sum2) {
-  kernels::realization_sums(kernels::default_cpu_arch(), x, ld, n_samples, r0, r1, sum1, sum2);
-}
-
-/// The moments of realizations [r0, r1) of component c and, for those the sink gives a
-/// destination, their rows, in one pass over the data where the CPU allows it.
-void moments_and_rows(BlockSink& sink, std::int64_t row, const BatchView<float>& view, Component c,
+/// The moments of realizations [r0, r1) of component c of the block and, for those the sink
+/// gives a destination, their rows, in one pass over the data where the CPU allows it. `src` is
+/// realization r0's column of a [sample][ld] array (the block itself, or the generating thread's
+/// own granule buffer) and realizations [r0, r0 + readable) may be read from it.
+void moments_and_rows(BlockSink& sink, std::int64_t row, std::int64_t block_rows, Component c,
+                      const float* src, std::int64_t ld, std::int64_t readable, std::int64_t N,
                       std::int64_t r0, std::int64_t r1, double* sum1, double* sum2) {
-  const float* x = view[c];
-  const std::int64_t N = view.n_samples;
   thread_local std::vector<float> scratch;  // rows nobody wants (padding, not stored)
+  const kernels::CpuArch arch = kernels::default_cpu_arch();
   for (std::int64_t q0 = r0; q0 < r1; q0 += 16) {
     const std::int64_t q1 = std::min(r1, q0 + 16);
+    const float* x = src + (q0 - r0);
     float* dst[16];
     bool any = false;
     for (std::int64_t j = 0; j < 16; ++j) {
-      dst[j] = q0 + j < q1 ? sink.row_destination(row, view.n_realizations, q0 + j, c) : nullptr;
+      dst[j] = q0 + j < q1 ? sink.row_destination(row, block_rows, q0 + j, c) : nullptr;
       any |= dst[j] != nullptr;
     }
     if (!any) {
-      realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
+      kernels::realization_sums(arch, x, ld, N, 0, q1 - q0, sum1 + q0, sum2 + q0);
       continue;
     }
-    if (q0 + 16 <= view.ld) {  // the whole group is readable: one fused pass
+    if (q0 - r0 + 16 <= readable) {  // the whole group is readable: one fused pass
       if (scratch.size() < static_cast<std::size_t>(N)) scratch.resize(static_cast<std::size_t>(N));
       for (float*& d : dst)
         if (!d) d = scratch.data();
       double m1[16], m2[16];
-      kernels::realization_sums_rows16(kernels::default_cpu_arch(), x + q0, view.ld, N, dst, m1, m2);
+      kernels::realization_sums_rows16(arch, x, ld, N, dst, m1, m2);
       std::copy(m1, m1 + (q1 - q0), sum1 + q0);
       std::copy(m2, m2 + (q1 - q0), sum2 + q0);
       continue;
     }
-    realization_moments(x, view.ld, N, q0, q1, sum1, sum2);
+    kernels::realization_sums(arch, x, ld, N, 0, q1 - q0, sum1 + q0, sum2 + q0);
     for (std::int64_t j = 0; j < q1 - q0; ++j)
-      if (dst[j])
-        kernels::realization_rows(kernels::default_cpu_arch(), x, view.ld, N, q0 + j, 1, &dst[j]);
+      if (dst[j]) kernels::realization_rows(arch, x, ld, N, j, 1, &dst[j]);
   }
 }
 
@@ -102,7 +98,17 @@ EnsembleBuffer::EnsembleBuffer(std::vector<Component> components, std::int64_t s
   capacity_ = round_up(realizations, granule);
   const std::size_t per_component = static_cast<std::size_t>(capacity_ * samples);
   bytes_ = per_component * components.size() * sizeof(float);
-  void* p = std::aligned_alloc(64, std::max<std::size_t>(bytes_, 64));
+  // Large buffers in transparent huge pages where the kernel offers them (madvise mode): a
+  // fresh 600 MB run otherwise takes ~25,000 page faults on its buffers, each a VM exit here.
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes_ >= kHugePage) {
+    const std::size_t size = (bytes_ + kHugePage - 1) / kHugePage * kHugePage;
+    p = std::aligned_alloc(kHugePage, size);
+    if (p) ::madvise(p, size, MADV_HUGEPAGE);
+  } else {
+    p = std::aligned_alloc(64, std::max<std::size_t>((bytes_ + 63) / 64 * 64, 64));
+  }
   if (!p) throw std::bad_alloc();
   storage_.reset(static_cast<float*>(p));
   view_.n_samples = samples;
@@ -180,43 +186,102 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   for (Component c : generator.components()) stats.moments.push_back({c});
   const std::size_t C = stats.moments.size();
 
+  // Sinks that take their rows through row_destination and prepare_granule and never read the
+  // block (the HDF5 file) let each thread generate its granules into a buffer of its own,
+  // [sample][g] with nothing between the rows, instead of into g-wide slices of the block's
+  // [sample][ld] rows: there both the kernel's stores and the moments pass's loads stream
+  // through whole pages (measured on one core here, sos-reinsch: 818 instead of 1150 us per
+  // realization for the kernel, and a 2.5-2.8x cheaper moments + rows pass). The blocks are then
+  // never written (their pages are never touched) and write_block gets them with unspecified
+  // values.
+  const bool into_block = sink.reads_block();
   EnsembleBuffer buffers[2] = {EnsembleBuffer(generator, block), EnsembleBuffer(generator, block)};
-  stats.buffer_bytes = buffers[0].bytes() + buffers[1].bytes();
-  // Per-realization sums [component][realization] of the block being generated: each is summed
-  // in sample order by the thread that generated the realization, and the block's sums are added
-  // to the totals in realization order, so the moments depend only on the data.
-  std::vector<double> s1(C * static_cast<std::size_t>(block)), s2(s1.size());
+  std::vector<EnsembleBuffer> granule_buffers;
+  if (!into_block)
+    for (int t = 0; t < threads; ++t) granule_buffers.emplace_back(generator, g);
+  stats.buffer_bytes = into_block ? buffers[0].bytes() + buffers[1].bytes()
+                                  : granule_buffers.size() * granule_buffers[0].bytes();
+  // Per-realization sums [slot][component][realization] of the blocks in the two buffers: each
+  // is summed in sample order by the thread that generated the realization, and the writer adds
+  // a block's sums to the totals in realization order before writing it, blocks in order, so
+  // the moments depend only on the data.
+  const std::size_t per_slot = C * static_cast<std::size_t>(block);
+  std::vector<double> s1(2 * per_slot), s2(s1.size());
 
-  // Hand-off: the calling thread's team fills buffer b % 2 and queues it; the writer drains in
-  // order.
-  struct Job {
-    int buffer;
-    std::int64_t row, count;
+  // The run as one stream of granules (block b = granules [b G, (b + 1) G)), taken in order by
+  // one team that lives for the whole run: no barrier at the end of each block (a thread that
+  // finishes early starts on the next block instead of waiting for the slowest granule) and no
+  // spinning between parallel regions. Block b uses buffer b % 2; a thread starting a granule of
+  // block b first waits (asleep) until block b - 2 has been written. The thread that finishes a
+  // block's last granule marks it complete; the writer takes complete blocks in order.
+  const std::int64_t n_blocks = (total + block - 1) / block;
+  const std::int64_t per_block = (block + g - 1) / g;
+  const std::int64_t last_count = total - (n_blocks - 1) * block;
+  const std::int64_t n_granules = (n_blocks - 1) * per_block + (last_count + g - 1) / g;
+  auto block_count = [&](std::int64_t b) { return b + 1 < n_blocks ? block : last_count; };
+  auto block_granules = [&](std::int64_t b) {
+    return b + 1 < n_blocks ? per_block : n_granules - (n_blocks - 1) * per_block;
   };
+
   std::mutex mutex;
   std::condition_variable cv;
-  bool busy[2] = {false, false};
-  std::vector<Job> queue;
+  std::int64_t blocks_written = 0;   // blocks [0, blocks_written) written (under mutex)
+  std::int64_t blocks_complete = 0;  // complete blocks, counted in any order (under mutex)
+  bool complete[2] = {false, false};  // the block in buffer i is complete (under mutex)
+  std::atomic<std::int64_t> left[2] = {0, 0};  // granules of the block in buffer i not yet done
   bool done = false, stop = false;
-  std::exception_ptr writer_failure;
-  std::atomic<std::int64_t> written{0};
+  std::exception_ptr writer_failure, failure;
+  std::atomic<std::int64_t> written{0}, next{0};
+  std::atomic<bool> failed{false}, cancelled{false};
   double write_s = 0;
+  for (int i = 0; i < 2 && i < n_blocks; ++i) left[i] = block_granules(i);
+  // A cancel request (an atomic set from a signal handler, nobody notifies) is polled while
+  // waiting; the first thread that sees it stops the others and the writer.
+  auto cancel_requested = [&] {
+    if (options.cancel && options.cancel->load()) cancelled = true;
+    return cancelled.load();
+  };
+  auto wait_until = [&](std::unique_lock<std::mutex>& lock, auto ready) {
+    while (!ready() && !stop) {
+      if (cancel_requested()) {
+        stop = true;
+        cv.notify_all();
+        return;
+      }
+      cv.wait_for(lock, std::chrono::milliseconds(20));
+    }
+  };
 
-  std::thread writer([&] {
-    for (;;) {
-      Job job;
+  // The writer's loop, run on the calling thread (so that progress is reported there right after
+  // each block is written): complete blocks in order, their moments added in realization order.
+  auto write_blocks = [&] {
+    for (std::int64_t b = 0; b < n_blocks; ++b) {
+      const int idx = static_cast<int>(b % 2);
       {
         std::unique_lock lock(mutex);
-        cv.wait(lock, [&] { return !queue.empty() || done || stop; });
-        if (stop || queue.empty()) return;
-        job = queue.front();
-        queue.erase(queue.begin());
+        wait_until(lock, [&] { return complete[idx] || done; });
+        if (stop || !complete[idx] || cancel_requested()) {
+          stop = true;
+          cv.notify_all();
+          return;
+        }
+      }
+      const std::int64_t count = block_count(b);
+      for (std::size_t c = 0; c < C; ++c) {
+        ComponentMoments& m = stats.moments[c];
+        const double* a1 = s1.data() + idx * per_slot + c * static_cast<std::size_t>(block);
+        const double* a2 = s2.data() + idx * per_slot + c * static_cast<std::size_t>(block);
+        for (std::int64_t r = 0; r < count; ++r) {
+          m.sum += a1[r];
+          m.sum_squares += a2[r];
+        }
+        m.count += count * generator.samples();
       }
       try {
         const auto t0 = std::chrono::steady_clock::now();
-        sink.write_block(job.row, job.count, buffers[job.buffer].view());
+        sink.write_block(b * block, count, buffers[idx].view());
         write_s += seconds_since(t0);
-        written += job.count;
+        written += count;
       } catch (...) {
         std::lock_guard lock(mutex);
         writer_failure = std::current_exception();
@@ -224,107 +289,118 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
         cv.notify_all();
         return;
       }
-      std::lock_guard lock(mutex);
-      busy[job.buffer] = false;
-      cv.notify_all();
-    }
-  });
-
-  std::exception_ptr failure;
-  std::atomic<bool> cancelled{false};
-  try {
-    for (std::int64_t row = 0, b = 0; row < total; row += block, ++b) {
-      const int idx = static_cast<int>(b % 2);
       {
-        const auto t0 = std::chrono::steady_clock::now();
-        std::unique_lock lock(mutex);
-        cv.wait(lock, [&] { return !busy[idx] || stop; });
-        stats.wait_s += seconds_since(t0);
-        if (stop) break;
+        std::lock_guard lock(mutex);
+        complete[idx] = false;
+        // The buffer's next block (b + 2) starts with all its granules to do.
+        if (b + 2 < n_blocks) left[idx] = block_granules(b + 2);
+        blocks_written = b + 1;
+        cv.notify_all();
       }
-      if (options.cancel && options.cancel->load()) {
-        cancelled = true;
-        break;
-      }
-      const std::int64_t count = std::min(block, total - row);
-      const std::int64_t granules = (count + g - 1) / g;
-      const BatchView<float> view = buffers[idx].view();
-      const std::uint64_t first = options.first_realization + static_cast<std::uint64_t>(row);
-      const auto t0 = std::chrono::steady_clock::now();
-      std::exception_ptr block_failure;
-      std::atomic<bool> failed{false};
-      double kernel_s = 0, moments_s = 0, prepare_s = 0;
-      // One team per block, one granule per work item: the dynamic schedule balances threads
-      // that the writer or the kernel's page-cache work slows down, and a cancel request is
-      // honoured within a granule. Nested parallel regions inside generate() run serially.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(std::min<std::int64_t>(threads, granules))) \
-    reduction(+ : kernel_s, moments_s, prepare_s)
-      for (std::int64_t j = 0; j < granules; ++j) {
-        if (failed.load(std::memory_order_relaxed) || cancelled.load(std::memory_order_relaxed))
-          continue;
-        if (options.cancel && options.cancel->load()) {
-          cancelled = true;
-          continue;
-        }
+      if (options.progress && b + 1 < n_blocks) {
         try {
+          options.progress(written.load(), total);
+        } catch (...) {
+          std::lock_guard lock(mutex);
+          writer_failure = std::current_exception();
+          stop = true;
+          cv.notify_all();
+          return;
+        }
+      }
+    }
+  };
+
+  double kernel_s = 0, moments_s = 0, prepare_s = 0, wait_s = 0;
+  // The generating team, started from a thread of its own (its first thread is that thread).
+  auto generate_blocks = [&] {
+    const auto t_generate = std::chrono::steady_clock::now();
+    const int team = static_cast<int>(std::min<std::int64_t>(threads, n_granules));
+    // Nested parallel regions inside generate() run serially.
+#pragma omp parallel num_threads(team) reduction(+ : kernel_s, moments_s, prepare_s, wait_s)
+    {
+      for (std::int64_t k; !failed.load() && (k = next++) < n_granules;) {
+        const std::int64_t b = k / per_block, j = k % per_block;
+        const int idx = static_cast<int>(b % 2);
+        try {
+          {
+            const auto t0 = std::chrono::steady_clock::now();
+            std::unique_lock lock(mutex);
+            wait_until(lock, [&] { return blocks_written >= b - 1; });
+            wait_s += seconds_since(t0);
+            if (stop || cancel_requested()) {
+              stop = true;
+              cv.notify_all();
+              break;
+            }
+          }
+          const std::int64_t row = b * block, count = block_count(b);
+          const BatchView<float> view = buffers[idx].view();
+          const std::uint64_t first = options.first_realization + static_cast<std::uint64_t>(row);
           const std::int64_t r0 = j * g, r1 = std::min(count, r0 + g);
           BatchView<float> sub = view;
-          for (auto& p : sub.component)
-            if (p) p += r0;
-          sub.n_realizations = g;
+          if (into_block) {
+            for (auto& p : sub.component)
+              if (p) p += r0;
+            sub.n_realizations = g;
+          } else {
+            sub = granule_buffers[static_cast<std::size_t>(omp_get_thread_num())].view();
+          }
           const double t0 = thread_cpu_s();
           generator.generate(options.seed, first + static_cast<std::uint64_t>(r0), g, sub);
           const double t1 = thread_cpu_s();
-          for (std::size_t c = 0; c < C; ++c)
-            moments_and_rows(sink, row, view, stats.moments[c].component, r0, r1,
-                             s1.data() + c * static_cast<std::size_t>(block),
-                             s2.data() + c * static_cast<std::size_t>(block));
+          for (std::size_t c = 0; c < C; ++c) {
+            const Component comp = stats.moments[c].component;
+            const std::size_t at = idx * per_slot + c * static_cast<std::size_t>(block);
+            moments_and_rows(sink, row, view.n_realizations, comp, sub[comp], sub.ld,
+                             into_block ? view.ld - r0 : g, view.n_samples, r0, r1,
+                             s1.data() + at, s2.data() + at);
+          }
           const double t2 = thread_cpu_s();
-          sink.prepare_rows(row, r0, r1, view);
+          if (into_block)
+            sink.prepare_rows(row, r0, r1, view);
+          else
+            sink.prepare_granule(row, view.n_realizations, r0, r1, sub);
           kernel_s += t1 - t0;
           moments_s += t2 - t1;
           prepare_s += thread_cpu_s() - t2;
+          if (--left[idx] == 0) {
+            std::lock_guard lock(mutex);
+            complete[idx] = true;
+            ++blocks_complete;
+            cv.notify_all();
+          }
         } catch (...) {
-#pragma omp critical(gustmc_run_failure)
-          if (!block_failure) block_failure = std::current_exception();
+          std::lock_guard lock(mutex);
+          if (!failure) failure = std::current_exception();
           failed = true;
+          stop = true;
+          cv.notify_all();
         }
       }
-      if (block_failure) std::rethrow_exception(block_failure);
-      if (cancelled) break;
-      for (std::size_t c = 0; c < C; ++c) {
-        ComponentMoments& m = stats.moments[c];
-        const double* a1 = s1.data() + c * static_cast<std::size_t>(block);
-        const double* a2 = s2.data() + c * static_cast<std::size_t>(block);
-        for (std::int64_t r = 0; r < count; ++r) {
-          m.sum += a1[r];
-          m.sum_squares += a2[r];
-        }
-        m.count += count * view.n_samples;
-      }
-      stats.generate_s += seconds_since(t0);
-      stats.kernel_cpu_s += kernel_s;
-      stats.moments_s += moments_s;
-      stats.prepare_s += prepare_s;
-      {
-        std::lock_guard lock(mutex);
-        busy[idx] = true;
-        queue.push_back({idx, row, count});
-      }
-      cv.notify_all();
-      ++stats.blocks;
-      if (options.progress) options.progress(written.load(), total);
     }
+    std::lock_guard lock(mutex);
+    stats.generate_s = seconds_since(t_generate);
+    done = true;
+    if (failure || cancelled) stop = true;
+    cv.notify_all();
+  };
+
+  std::thread generating;
+  try {
+    generating = std::thread(generate_blocks);
   } catch (...) {
     failure = std::current_exception();
   }
-  {
-    std::lock_guard lock(mutex);
-    done = true;
-    if (failure || cancelled) stop = true;
+  if (generating.joinable()) {
+    write_blocks();
+    generating.join();
   }
-  cv.notify_all();
-  writer.join();
+  stats.kernel_cpu_s = kernel_s;
+  stats.moments_s = moments_s;
+  stats.prepare_s = prepare_s;
+  stats.wait_s = wait_s;
+  stats.blocks = blocks_complete;
   if (writer_failure) std::rethrow_exception(writer_failure);
   if (failure) std::rethrow_exception(failure);
   if (cancelled || (options.cancel && options.cancel->load()))

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -60,8 +61,12 @@ void fsync_path(const std::string& path, int flags) {
 /// O_DIRECT needs the buffer, the file offset and the length aligned to the device's logical
 /// block; 4096 covers every current device (and the page size of the buffers).
 constexpr std::size_t kDirectAlign = 4096;
-/// Chunk writes in flight per block.
-constexpr std::size_t kIoStreams = 2;
+/// Chunk writes in flight per block. With the chunks' extents allocated up front (fallocate) the
+/// writes are non-extending and run concurrently; measured here, 600 MB in 3.2 MB O_DIRECT
+/// writes: 1.2-1.9 GB/s from 2 threads into a growing file, 1.5-2.6 GB/s from 4 into an
+/// allocated one. While both cores generate, the deeper queue also hides the writer threads'
+/// wake-up latency.
+constexpr std::size_t kIoStreams = 4;
 
 std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
@@ -159,8 +164,14 @@ Staging* Hdf5EnsembleWriter::Impl::find_or_acquire(std::int64_t row, std::int64_
       options.components.size() * static_cast<std::size_t>(st->chunks) * stage_stride;
   if (need > st->capacity) {
     st->data.reset();
-    void* p = std::aligned_alloc(kDirectAlign, round_up(need * sizeof(float), kDirectAlign));
+    // Transparent huge pages where offered (madvise mode): fewer page faults on first touch and
+    // fewer pages for O_DIRECT to pin per write.
+    constexpr std::size_t kHugePage = std::size_t{2} << 20;
+    const std::size_t bytes = round_up(need * sizeof(float), kDirectAlign);
+    void* p = bytes >= kHugePage ? std::aligned_alloc(kHugePage, round_up(bytes, kHugePage))
+                                 : std::aligned_alloc(kDirectAlign, bytes);
     if (!p) throw std::bad_alloc();
+    if (bytes >= kHugePage) ::madvise(p, round_up(bytes, kHugePage), MADV_HUGEPAGE);
     st->data.reset(static_cast<float*>(p));
     st->capacity = need;
   }
@@ -325,6 +336,15 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
     if (m.plain_fd < 0) fail("cannot open '" + m.temp_path + "' for writing", errno);
     // tmpfs and some network file systems refuse O_DIRECT: buffered writes then.
     m.direct_fd = ::open(m.temp_path.c_str(), O_WRONLY | O_DIRECT);
+    // The chunks' blocks allocated now (unwritten extents, no data written): every chunk write
+    // is then an overwrite inside the file, which ext4 runs under a shared inode lock and
+    // without waiting, instead of one extending write at a time. HDF5 truncates the file to its
+    // end of allocation at close, which lies past the last chunk. Where the file system cannot
+    // (EOPNOTSUPP) or the disk is full, the writes extend the file as before (and report ENOSPC).
+    std::uint64_t end = 0;
+    for (std::size_t ci = 0; ci < options.components.size(); ++ci)
+      for (std::uint64_t a : m.chunk_address[ci]) end = std::max<std::uint64_t>(end, a + chunk_bytes);
+    if (end > 0) (void)::fallocate(m.plain_fd, 0, 0, static_cast<off_t>(end));
   }
   m.generator_group = checked(
       H5Gcreate2(m.file.get(), "generator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -372,6 +392,24 @@ void Hdf5EnsembleWriter::prepare_rows(std::int64_t row, std::int64_t begin, std:
   Staging* st = m.find_or_acquire(row, std::max(block.n_realizations, end));
   // The engine copied the rows already (row_destination) in its moments pass.
   if (!st->engine_filled.load()) m.transpose_into(*st, block, row, begin, end);
+  st->prepared += end - begin;
+}
+
+void Hdf5EnsembleWriter::prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                                         std::int64_t end, const BatchView<float>& granule) {
+  Impl& m = *impl_;
+  if (row < 0 || begin < 0 || end <= begin || end - begin > 16 || row + end > m.options.realizations ||
+      granule.n_samples != m.options.samples)
+    return;  // write_block reports it
+  Staging* st = m.find_or_acquire(row, std::max(rows, end));
+  if (!st->engine_filled.load()) {
+    float* dst[16];
+    for (std::size_t ci = 0; ci < m.options.components.size(); ++ci) {
+      for (std::int64_t i = 0; i < end - begin; ++i) dst[i] = m.stage_row(*st, ci, row + begin + i);
+      copy_realizations_to_rows(granule[m.options.components[ci]], granule.ld, m.options.samples, 0,
+                                end - begin, dst);
+    }
+  }
   st->prepared += end - begin;
 }
 
@@ -591,6 +629,16 @@ class TeeSink final : public BlockSink {
   float* row_destination(std::int64_t row, std::int64_t rows, std::int64_t r, Component c) override {
     return row + r < stored_ ? file_.row_destination(row, std::min(rows, stored_ - row), r, c)
                              : nullptr;
+  }
+  void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                       const BatchView<float>& granule) override {
+    const std::int64_t kept_end = std::min(end, stored_ - row);
+    if (kept_end > begin)
+      file_.prepare_granule(row, std::min(rows, stored_ - row), begin, kept_end, granule);
+    if (also_) also_->prepare_granule(row, rows, begin, end, granule);
+  }
+  bool reads_block() const override {
+    return file_.reads_block() || (also_ && also_->reads_block());
   }
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override {
     if (row < stored_) file_.write_block(row, std::min(count, stored_ - row), block);

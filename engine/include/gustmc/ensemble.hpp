@@ -93,6 +93,23 @@ class BlockSink {
     (void)row, (void)rows, (void)r, (void)c;
     return nullptr;
   }
+  /// Whether write_block reads the values of `block` after every realization of it went
+  /// through row_destination and prepare_granule. When no sink does (false), run_ensemble
+  /// generates each granule into the generating thread's own contiguous buffer instead of into
+  /// the block ([sample][16] rows with nothing between them instead of a 64-byte slice of every
+  /// [sample][ld] row of the block: faster kernels and a cheaper moments and rows pass), calls
+  /// prepare_granule instead of prepare_rows, never writes the block, and hands write_block a
+  /// block whose values are unspecified (only its shape, n_samples and ld are meaningful).
+  virtual bool reads_block() const { return true; }
+  /// prepare_rows from a granule buffer: realizations [begin, end) (relative to `row`) of the
+  /// block of at most `rows` realizations that write_block(row, ...) will receive, lane i of
+  /// `granule` being realization row + begin + i (any ld; lanes readable up to end - begin
+  /// rounded up to 16). Called on the generating threads, concurrently, when reads_block() is
+  /// false, once per realization and before the block's write_block.
+  virtual void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                               std::int64_t end, const BatchView<float>& granule) {
+    (void)row, (void)rows, (void)begin, (void)end, (void)granule;
+  }
 };
 
 /// Copies realizations [r0, r0 + rows) (rows <= 16) of one component of an SoA block
@@ -125,7 +142,7 @@ struct EnsembleRunStats {
   double moments_s = 0;     ///< CPU seconds of the generating threads in the moments
   double prepare_s = 0;     ///< CPU seconds of the generating threads in BlockSink::prepare_rows
   double wait_s = 0;       ///< calling thread waiting for a free block buffer (writer behind)
-  std::size_t buffer_bytes = 0;  ///< the two SoA blocks
+  std::size_t buffer_bytes = 0;  ///< the two SoA blocks, or the per-thread granule buffers
 };
 
 /// Realizations per block: `chunk_rows` times the smallest multiple that gives each thread at

@@ -80,6 +80,12 @@ class Hdf5EnsembleWriter final : public BlockSink {
   /// or components not written): the engine fills it in its moments pass and prepare_rows then
   /// has nothing left to copy.
   float* row_destination(std::int64_t row, std::int64_t rows, std::int64_t r, Component c) override;
+  /// prepare_rows from a granule buffer (rows the engine did not fill are transposed from it).
+  void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                       const BatchView<float>& granule) override;
+  /// False: once prepared (prepare_rows or prepare_granule), write_block reads only its staging
+  /// buffers (a block it was not prepared for is still transposed from `block`).
+  bool reads_block() const override { return false; }
   /// Writes the block's rows: transposes whatever prepare_rows did not, then whole chunks of an
   /// uncompressed dataset straight to their (early-allocated, 4 KiB-aligned) file addresses, with
   /// O_DIRECT where the file system allows it, and the rest through H5Dwrite and the chunk cache.
