@@ -47,14 +47,24 @@ double samples(const RunConfig& c) {
   return double(c.realizations) * double(c.samples) * double(c.components.size());
 }
 
+// The generator alone in its fastest layout: each thread generates granules (realization_granule,
+// 16 realizations) into a contiguous buffer of its own, dynamic schedule, as run_ensemble does
+// when no sink reads the block; nothing else touches the data.
+void generate_granules(const EnsembleGenerator& gen, const RunConfig& c) {
+  const std::int64_t g = realization_granule(gen);
+  const std::int64_t n = (c.realizations + g - 1) / g;
+#pragma omp parallel
+  {
+    EnsembleBuffer buf(gen, g);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t i = 0; i < n; ++i) gen.generate(c.seed, std::uint64_t(i * g), g, buf.view());
+  }
+}
+
 void generate_only(benchmark::State& st, const std::string& method) {
   const RunConfig c = config(method, false);
   const auto gen = make_generator(c);
-  const std::int64_t block = auto_block_realizations(*gen, 1, 0);
-  EnsembleBuffer buf(*gen, block);
-  for (auto _ : st)
-    for (std::int64_t r0 = 0; r0 < c.realizations; r0 += block)
-      generate_parallel(*gen, c.seed, std::uint64_t(r0), std::min(block, c.realizations - r0), buf.view());
+  for (auto _ : st) generate_granules(*gen, c);
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
@@ -87,11 +97,7 @@ constexpr double kStudyLength = 50000.0;
 void generate_only_study(benchmark::State& st, const std::string& method) {
   const RunConfig c = config(method, false, kStudyRealizations, kStudyLength);
   const auto gen = make_generator(c);
-  const std::int64_t block = auto_block_realizations(*gen, 1, 0);
-  EnsembleBuffer buf(*gen, block);
-  for (auto _ : st)
-    for (std::int64_t r0 = 0; r0 < c.realizations; r0 += block)
-      generate_parallel(*gen, c.seed, std::uint64_t(r0), std::min(block, c.realizations - r0), buf.view());
+  for (auto _ : st) generate_granules(*gen, c);
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 void in_situ_study(benchmark::State& st, const std::string& method) {

@@ -135,7 +135,9 @@ class EnsembleAnalysis final : public BlockSink {
   /// realizations: run_ensemble's per-thread granule buffers, whose contiguous rows make the
   /// statistics pass 2-3x cheaper than the block's.
   void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
-                       const BatchView<float>& granule);
+                       const BatchView<float>& granule) override;
+  /// Never reads the block once its realizations were prepared (prepare_rows or prepare_granule).
+  bool reads_block() const override { return false; }
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
   /// Records computed elsewhere (the CUDA backend's device reduction), merged as write_block
   /// merges its own: records[ch][i] is channel ch's record of realization realizations() + i,
