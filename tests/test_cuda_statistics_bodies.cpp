@@ -292,6 +292,27 @@ TEST(CudaStatisticsBodies, SegmentCountIsTheCpuLoop) {
   EXPECT_NEAR(k::welch_float_fft_error(1024), 4.0e-6, 0.1e-6);
 }
 
+// The PSD / autocovariance limits over chunks: exactly the records compute_records gives them
+// (run index < limit, 0 = all), whatever the chunk boundaries and the run's first index.
+TEST(CudaStatisticsBodies, LimitsAcrossChunks) {
+  for (const std::int64_t limit : {0, 1, 16, 255, 256, 300, 5000})
+    for (const std::int64_t first : {0, 1, 200})
+      for (const std::int64_t width : {256, 1024}) {
+        std::int64_t given = 0, expected = 0;
+        for (std::int64_t c0 = 0; c0 < 3000; c0 += width) {
+          const std::int64_t cols = cuda_detail::limited_columns(limit, first + c0, width);
+          for (std::int64_t i = 0; i < width; ++i) {
+            const bool wants = limit == 0 || first + c0 + i < limit;
+            EXPECT_EQ(i < cols, wants) << limit << " " << first << " " << c0 + i;
+          }
+          given += cols;
+        }
+        const std::int64_t columns = (3000 + width - 1) / width * width;
+        for (std::int64_t r = 0; r < columns; ++r) expected += limit == 0 || first + r < limit;
+        EXPECT_EQ(given, expected);
+      }
+}
+
 // Without a CUDA generator the statistics-only run keeps the CPU path (run_with_analysis' dispatch),
 // and the device driver refuses a CPU generator with the backend's field.
 TEST(CudaStatisticsBodies, DeviceAnalysisOnlyForTheCudaBackend) {

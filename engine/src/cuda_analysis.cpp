@@ -22,6 +22,11 @@ namespace gustmc {
 
 namespace cuda_detail {
 
+std::int64_t limited_columns(std::int64_t limit, std::int64_t index, std::int64_t width) {
+  if (limit == 0) return width;
+  return std::clamp<std::int64_t>(limit - index, 0, width);
+}
+
 void assemble_records(const kernels::RecordPartials* partials, int n_levels, const double* bins,
                       std::int64_t n_bins, std::int64_t psd_cols, std::int64_t segments,
                       const double* lagged, std::int64_t lags, std::int64_t acov_cols,
@@ -59,13 +64,6 @@ bool device_analysis_applies(const RunConfig& config, const EnsembleGenerator& g
 namespace cu = kernels::cuda;
 
 namespace {
-
-/// Records of realizations with run index < limit (limit 0: all) among columns [0, width) of a
-/// chunk whose column 0 is run index `index`.
-std::int64_t limited_columns(std::int64_t limit, std::int64_t index, std::int64_t width) {
-  if (limit == 0) return width;
-  return std::clamp<std::int64_t>(limit - index, 0, width);
-}
 
 Error backend_error(const std::exception& e) {
   return Error(Errc::backend, "generator.backend", std::string("cuda analysis: ") + e.what());
@@ -131,13 +129,13 @@ struct CudaAnalysis::Impl : CudaChunkConsumer {
                        k.skip * c.ld;
       cu::record_statistics_enqueue(x, k.n, c.ld, c.width, k.levels.get(), k.n_levels,
                                     s.partials.get() + std::int64_t(q) * cap, c.stream);
-      s.acov_cols[q] = k.lags ? limited_columns(k.acov_limit, index, c.width) : 0;
+      s.acov_cols[q] = k.lags ? cuda_detail::limited_columns(k.acov_limit, index, c.width) : 0;
       if (s.acov_cols[q] > 0) {
         cu::lagged_products_enqueue(x, k.n, c.ld, s.acov_cols[q], k.lags, s.acov[q].get(), c.stream);
         const std::size_t bytes = std::size_t(s.acov_cols[q] * k.lags) * 8;  // [record][lag]
         cu::copy_d2h_2d_async(s.acov_host[q].get(), bytes, s.acov[q].get(), bytes, bytes, 1, c.stream);
       }
-      s.psd_cols[q] = k.psd ? limited_columns(k.psd_limit, index, c.width) : 0;
+      s.psd_cols[q] = k.psd ? cuda_detail::limited_columns(k.psd_limit, index, c.width) : 0;
       if (s.psd_cols[q] > 0) {
         s.welch[q]->enqueue(x, c.ld, s.psd_cols[q], s.bins[q].get(), c.stream);
         const std::size_t bytes = std::size_t(s.psd_cols[q] * k.bins) * 8;  // [record][bin]

@@ -30,6 +30,10 @@ namespace gustmc {
 class CudaGenerator;
 
 namespace cuda_detail {
+/// How many leading columns of a chunk get the limited statistics (psd_realizations,
+/// acov_realizations: only realizations with run index < limit; 0 = all), the chunk's column 0
+/// being realization `index` of the run and `width` its columns (compute_records' rule per record).
+std::int64_t limited_columns(std::int64_t limit, std::int64_t index, std::int64_t width);
 /// The host half of the device analysis: records [0, count) of one channel from what comes back
 /// over PCIe, in the layouts the device writes them (record-major, so that each record's values
 /// are one contiguous run): partials[i] (record_statistics_body), bins[i * n_bins + k] for records
