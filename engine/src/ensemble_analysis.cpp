@@ -328,7 +328,7 @@ struct EnsembleAnalysis::Slot {
 EnsembleAnalysis::~EnsembleAnalysis() = default;
 
 EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_t rows,
-                                                   std::int64_t n_samples) {
+                                                   std::int64_t n_samples, bool loads_buffer) {
   std::lock_guard lock(slots_mutex_);
   Slot* free = nullptr;
   for (auto& s : slots_) {
@@ -341,13 +341,19 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
   free->ld = rows;
   free->records.resize(stats_.size());
   for (auto& r : free->records) r.resize(std::size_t(rows));
-  if (loads_) free->loads.assign(std::size_t(loads_->system.n_outputs * n_samples * rows), 0.0f);
+  // The block's response histories: where prepare_rows computes them, and where prepare_granule
+  // copies them for the /loads sink; not held at all otherwise (10^6-sample records: 8 MB per
+  // realization and output).
+  if (loads_ && loads_buffer)
+    free->loads.assign(std::size_t(loads_->system.n_outputs * n_samples * rows), 0.0f);
+  else
+    free->loads.clear();
   return *free;
 }
 
 void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                                     const BatchView<float>& block) {
-  Slot& s = slot_for(row, block.ld, block.n_samples);
+  Slot& s = slot_for(row, block.ld, block.n_samples, true);
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
@@ -375,7 +381,7 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
   const std::int64_t m = end - begin;
   if (begin < 0 || end > rows || m <= 0)
     throw Error(Errc::invalid_input, "analysis", "granule outside its block");
-  Slot& s = slot_for(row, rows, granule.n_samples);
+  Slot& s = slot_for(row, rows, granule.n_samples, bool(loads_sink_));
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
