@@ -131,6 +131,32 @@ TEST(AnalysisRun, PreparedGranulesEqualTheWholeBlock) {
   EXPECT_THROW(parts.prepare_granule(48, rows, 40, 56, granule.view()), Error);
 }
 
+// analysis.psd_realizations / acov_realizations: the PSD and autocovariance of a 40-realization
+// run limited to the first 16 are exactly those of the 16-realization run; every other statistic
+// still covers all 40 (a limit of 0 means all).
+TEST(AnalysisRun, PsdAndAutocovarianceFromTheFirstRealizations) {
+  TempDir dir;
+  const RunSummary limited = run(small(dir / "a.h5", {"analysis.psd_realizations=16",
+                                                      "analysis.acov_realizations=16"}));
+  const RunSummary first = run(small(dir / "b.h5", {"run.realizations=16",
+                                                    "analysis.psd_realizations=0",
+                                                    "analysis.acov_realizations=0"}));
+  const RunSummary all = run(small(dir / "c.h5", {"analysis.psd_realizations=0"}));
+  ASSERT_TRUE(limited.analysis && first.analysis && all.analysis);
+  for (std::size_t i = 0; i < limited.analysis->channels.size(); ++i) {
+    const ChannelResult &l = limited.analysis->channels[i], &f = first.analysis->channels[i],
+                        &a = all.analysis->channels[i];
+    SCOPED_TRACE(l.model.name);
+    EXPECT_EQ(l.psd_hat, f.psd_hat);
+    EXPECT_EQ(l.psd_dof, f.psd_dof);
+    EXPECT_EQ(l.acov_hat, f.acov_hat);
+    EXPECT_NE(l.psd_hat, a.psd_hat);
+    EXPECT_EQ(l.realization_sigma.size(), 40u);
+    EXPECT_EQ(l.sigma_hat, a.sigma_hat);
+    EXPECT_EQ(l.up, a.up);
+  }
+}
+
 TEST(AnalysisRun, LoadsHistoriesAreTheResponseOfTheStoredGusts) {
   TempDir dir;
   const RunConfig c = small(dir / "a.h5");
