@@ -15,7 +15,8 @@
 // are removed.
 //
 // Counters of BM_EndToEnd: e2e_MBps, kernel_MBps = max(kernel_slices_MBps, kernel_granules_MBps)
-// (128 realizations, all threads, after each pass), disk_MBps = max(disk_buffered_MBps,
+// (as many realizations as the pass, rounded up to 128, all threads, after each pass: calls of
+// 128 into one buffer, and granules), disk_MBps = max(disk_buffered_MBps,
 // disk_direct2_MBps, disk_direct_MBps),
 // bound_MBps = min(kernel, disk) with disk_bound = 1 when the disk is the smaller, and the ratios
 // e2e_over_disk, e2e_over_kernel, e2e_over_bound (the target: >= 0.8). writer_busy is the
@@ -206,6 +207,7 @@ void BM_EndToEnd(benchmark::State& state) {
   std::vector<EnsembleBuffer> gbufs = granule_buffers(*gen);
   generate_granules(*gen, c.seed, 0, 128, gbufs);
   double granules_s = 0;
+  const std::int64_t kernel_R = std::max<std::int64_t>(128, (R + 127) / 128 * 128);
   for (auto _ : state) {
     if (!compression) {
       state.PauseTiming();
@@ -222,10 +224,13 @@ void BM_EndToEnd(benchmark::State& state) {
     file_bytes = s.file_bytes;
     writer_s += s.stats.write_s;
     {
+      // The kernel alone over as many realizations as the pass (at least 128), so that the bound
+      // is measured as long as what it bounds.
       const double k0 = now_s();
-      generate_parallel(*gen, c.seed, 0, 128, kbuf.view());
+      for (std::int64_t r = 0; r < kernel_R; r += 128)
+        generate_parallel(*gen, c.seed, static_cast<std::uint64_t>(r), 128, kbuf.view());
       kernel_s += now_s() - k0;
-      granules_s += generate_granules(*gen, c.seed, 0, 128, gbufs);
+      granules_s += generate_granules(*gen, c.seed, 0, kernel_R, gbufs);
     }
     std::filesystem::remove(c.output.path);
     if (!compression) {
@@ -238,8 +243,9 @@ void BM_EndToEnd(benchmark::State& state) {
   }
   const double it = static_cast<double>(state.iterations());
   const double e2e_MBps = it * static_cast<double>(bytes) / e2e_s / 1e6;
-  const double slice_MBps = it * 128.0 * static_cast<double>(row_bytes) / kernel_s / 1e6;
-  const double granules_MBps = it * 128.0 * static_cast<double>(row_bytes) / granules_s / 1e6;
+  const double kernel_bytes = it * static_cast<double>(kernel_R) * static_cast<double>(row_bytes);
+  const double slice_MBps = kernel_bytes / kernel_s / 1e6;
+  const double granules_MBps = kernel_bytes / granules_s / 1e6;
   // The kernel's bound is its faster layout.
   const double kernel_MBps = std::max(slice_MBps, granules_MBps);
   state.SetLabel(std::string(kMethods[method].label) + " " + kCompression[compression]);
