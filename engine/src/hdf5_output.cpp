@@ -10,7 +10,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <ctime>
 #include <filesystem>
 #include <mutex>
@@ -101,6 +103,14 @@ struct Staging {
   std::atomic<bool> engine_filled{false};  ///< rows handed out by row_destination
   std::unique_ptr<float, Free> data;
   std::size_t capacity = 0;  ///< floats
+  // Direct chunk writes started before write_block, as soon as a chunk's rows are all prepared
+  // (under Impl::chunk_mutex): rows prepared per chunk (index k - chunk0), chunks queued, and
+  // the writes not finished (under Impl::io_mutex) with the first error.
+  std::vector<std::int64_t> chunk_rows_prepared;
+  std::vector<char> chunk_queued;
+  int pending = 0;
+  int error = 0;
+  std::size_t error_component = 0;
 };
 
 struct Hdf5EnsembleWriter::Impl {
@@ -138,7 +148,74 @@ struct Hdf5EnsembleWriter::Impl {
   int write_chunk(std::size_t component_index, std::int64_t chunk_index, const float* data);
   std::atomic<bool> direct_ok{true};  ///< cleared when the file system refuses an O_DIRECT write
 
+  // The chunk writers: kIoStreams threads for the writer's lifetime, fed whole chunks by
+  // prepare_rows / prepare_granule (a chunk goes as soon as its rows are final, while the rest
+  // of its block is still being generated) and by write_block (the chunks left).
+  struct IoJob {
+    Staging* st;
+    std::size_t component_index;
+    std::int64_t chunk_index;
+    const float* data;
+  };
+  std::mutex chunk_mutex;
+  std::mutex io_mutex;
+  std::condition_variable io_cv, io_done;
+  std::deque<IoJob> io_queue;
+  std::vector<std::thread> io_threads;
+  bool io_stop = false;
+  void enqueue(const IoJob& job) {
+    {
+      std::lock_guard lock(io_mutex);
+      if (io_threads.empty())
+        for (std::size_t t = 0; t < kIoStreams; ++t) io_threads.emplace_back([this] { io_loop(); });
+      ++job.st->pending;
+      io_queue.push_back(job);
+    }
+    io_cv.notify_one();
+  }
+  void io_loop() {
+    for (;;) {
+      IoJob job;
+      {
+        std::unique_lock lock(io_mutex);
+        io_cv.wait(lock, [&] { return io_stop || !io_queue.empty(); });
+        if (io_stop) return;
+        job = io_queue.front();
+        io_queue.pop_front();
+      }
+      const int err = write_chunk(job.component_index, job.chunk_index, job.data);
+      std::lock_guard lock(io_mutex);
+      if (err && !job.st->error) {
+        job.st->error = err;
+        job.st->error_component = job.component_index;
+      }
+      --job.st->pending;
+      io_done.notify_all();
+    }
+  }
+  /// Waits for every chunk write of `st`; returns the first error (0 if none).
+  int wait_writes(Staging& st) {
+    std::unique_lock lock(io_mutex);
+    io_done.wait(lock, [&] { return st.pending == 0; });
+    return st.error;
+  }
+  /// Stops the chunk writers (queued writes are dropped: only after a failure or with every
+  /// block's writes waited for).
+  void stop_io() {
+    {
+      std::lock_guard lock(io_mutex);
+      io_stop = true;
+    }
+    io_cv.notify_all();
+    for (std::thread& t : io_threads) t.join();
+    io_threads.clear();
+  }
+  /// Rows [row + begin, row + end) of the block at `row` are final in `st`: counts them and
+  /// queues the whole chunks of the block they complete.
+  void rows_prepared(Staging& st, std::int64_t row, std::int64_t begin, std::int64_t end);
+
   ~Impl() {
+    stop_io();
     if (direct_fd >= 0) ::close(direct_fd);
     if (plain_fd >= 0) ::close(plain_fd);
     if (committed) return;
@@ -177,8 +254,46 @@ Staging* Hdf5EnsembleWriter::Impl::find_or_acquire(std::int64_t row, std::int64_
   }
   st->prepared = 0;
   st->engine_filled = false;
+  st->chunk_rows_prepared.assign(static_cast<std::size_t>(st->chunks), 0);
+  st->chunk_queued.assign(static_cast<std::size_t>(st->chunks), 0);
+  st->error = 0;
   st->row = row;
   return st;
+}
+
+void Hdf5EnsembleWriter::Impl::rows_prepared(Staging& st, std::int64_t row, std::int64_t begin,
+                                             std::int64_t end) {
+  if (direct_chunks) {
+    const std::int64_t cr = static_cast<std::int64_t>(chunk[0]), R = options.realizations;
+    const std::int64_t N = options.samples;
+    std::vector<std::int64_t> ready;
+    {
+      std::lock_guard lock(chunk_mutex);
+      for (std::int64_t k = (row + begin) / cr; k * cr < row + end; ++k) {
+        const std::int64_t c0 = k * cr, c1 = std::min(c0 + cr, R);
+        if (c0 < row) continue;  // begun in the previous block: through HDF5 in write_block
+        const std::size_t i = static_cast<std::size_t>(k - st.chunk0);
+        st.chunk_rows_prepared[i] += std::min(c1, row + end) - std::max(c0, row + begin);
+        if (st.chunk_rows_prepared[i] == c1 - c0 && !st.chunk_queued[i]) {
+          st.chunk_queued[i] = 1;
+          ready.push_back(k);
+        }
+      }
+    }
+    for (const std::int64_t k : ready) {
+      const std::int64_t c0 = k * cr, c1 = std::min(c0 + cr, R);
+      for (std::size_t ci = 0; ci < options.components.size(); ++ci) {
+        float* data = stage_row(st, ci, c0);
+        // Rows past the dataset's end in its edge chunk: zeros, so the file's bytes are
+        // deterministic.
+        if (c1 - c0 < cr)
+          std::memset(data + (c1 - c0) * N, 0,
+                      static_cast<std::size_t>((cr - (c1 - c0)) * N) * sizeof(float));
+        enqueue({&st, ci, k, data});
+      }
+    }
+  }
+  st.prepared += end - begin;
 }
 
 void Hdf5EnsembleWriter::Impl::transpose_into(Staging& st, const BatchView<float>& block,
@@ -392,7 +507,7 @@ void Hdf5EnsembleWriter::prepare_rows(std::int64_t row, std::int64_t begin, std:
   Staging* st = m.find_or_acquire(row, std::max(block.n_realizations, end));
   // The engine copied the rows already (row_destination) in its moments pass.
   if (!st->engine_filled.load()) m.transpose_into(*st, block, row, begin, end);
-  st->prepared += end - begin;
+  m.rows_prepared(*st, row, begin, end);
 }
 
 void Hdf5EnsembleWriter::prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
@@ -410,7 +525,7 @@ void Hdf5EnsembleWriter::prepare_granule(std::int64_t row, std::int64_t rows, st
                                 end - begin, dst);
     }
   }
-  st->prepared += end - begin;
+  m.rows_prepared(*st, row, begin, end);
 }
 
 float* Hdf5EnsembleWriter::row_destination(std::int64_t row, std::int64_t rows, std::int64_t r,
@@ -438,6 +553,7 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
     Impl& m;
     Staging* st;
     ~Release() {
+      m.wait_writes(*st);  // no chunk write may still read it
       std::lock_guard lock(m.staging_mutex);
       st->row = -1;
       st->prepared = 0;
@@ -445,7 +561,10 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
     }
   } release{m, st};
   // Not (fully) prepared by the engine's threads: transpose here.
-  if (st->prepared.load() != count) m.transpose_into(*st, block, row, 0, count);
+  if (st->prepared.load() != count) {
+    (void)m.wait_writes(*st);  // the chunks written early are rewritten with the same values
+    m.transpose_into(*st, block, row, 0, count);
+  }
 
   const std::int64_t cr = static_cast<std::int64_t>(m.chunk[0]);
   const std::int64_t R = m.options.realizations;
@@ -483,6 +602,10 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
       for (std::int64_t k = row / cr; k * cr < row + count; ++k) {
         const std::int64_t c0 = k * cr, c1 = std::min((k + 1) * cr, R);
         if (c0 >= row && c1 <= row + count) {
+          {
+            std::lock_guard lock(m.chunk_mutex);
+            if (st->chunk_queued[static_cast<std::size_t>(k - st->chunk0)]) continue;  // written early
+          }
           float* data = m.stage_row(*st, ci, c0);
           // Rows past the dataset's end in its edge chunk: zeros, so the file's bytes are
           // deterministic.
@@ -514,31 +637,16 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
     // without gaps here).
     if (r < row + count) hdf5_rows(r, row + count);
   }
-  // The whole chunks, kIoStreams writes in flight: one synchronous O_DIRECT stream leaves the
-  // device idle between requests (measured here: ~1.1-1.4 GB/s with one, 1.5-1.8 with two).
-  if (!whole.empty()) {
-    std::atomic<std::size_t> next{0};
-    std::atomic<int> first_error{0};
-    std::atomic<std::size_t> failed_at{0};
-    auto drain = [&] {
-      for (std::size_t i; (i = next++) < whole.size() && !first_error.load();) {
-        const int err = m.write_chunk(whole[i].component_index, whole[i].chunk_index, whole[i].data);
-        int expected = 0;
-        if (err && first_error.compare_exchange_strong(expected, err)) failed_at = i;
-      }
-    };
-    std::vector<std::thread> streams;
-    const std::size_t extra = std::min<std::size_t>(kIoStreams, whole.size()) - 1;
-    for (std::size_t t = 0; t < extra; ++t) streams.emplace_back(drain);
-    drain();
-    for (std::thread& t : streams) t.join();
-    if (const int err = first_error.load())
+  // The whole chunks not written early, through the chunk writers (kIoStreams writes in flight:
+  // one synchronous O_DIRECT stream leaves the device idle between requests), and the wait for
+  // every chunk write of the block.
+  for (const WholeChunk& w : whole) m.enqueue({st, w.component_index, w.chunk_index, w.data});
+  if (m.direct_chunks)
+    if (const int err = m.wait_writes(*st))
       fail("writing realizations [" + std::to_string(row) + ", " + std::to_string(row + count) +
-               ") of '" +
-               std::string(component_name(m.options.components[whole[failed_at].component_index])) +
+               ") of '" + std::string(component_name(m.options.components[st->error_component])) +
                "' to '" + m.temp_path + "' failed",
            err);
-  }
   // Start the write-back of what went through the page cache without waiting for it (Linux
   // sync_file_range), so that the final fsync finds little left and the disk works while the
   // next blocks are generated, instead of all at the end. Direct chunk writes are on the device
@@ -554,6 +662,7 @@ void Hdf5EnsembleWriter::write_block(std::int64_t row, std::int64_t count,
 
 void Hdf5EnsembleWriter::commit() {
   Impl& m = *impl_;
+  m.stop_io();  // every block's chunk writes were waited for in its write_block
   bool ok = true;
   for (int* fd : {&m.direct_fd, &m.plain_fd})
     if (*fd >= 0) {
