@@ -116,6 +116,7 @@ struct CudaGenerator::Impl {
   std::vector<Component> comps;
   std::int64_t n = 0, cap = 0;
   std::string device;
+  int device_index = 0;
   std::vector<SosComponent> sos_comps;
   std::vector<kernels::DrydenChannelCoeffs> coeffs;
   cu::DeviceArray<double> levels;
@@ -212,6 +213,9 @@ struct CudaGenerator::Impl {
            CudaChunkConsumer* consumer = nullptr) {
     const std::int64_t padded = round_up(count, 256);
     int next = 0;
+    // The calling thread's current device: run_ensemble calls generate() from the threads of a
+    // team it starts itself, where the device selected at construction does not carry over.
+    cu::set_device(device_index);
     try {
       for (std::int64_t c0 = 0; c0 < padded; c0 += cap) {
         Slot& s = slots[next];
@@ -306,6 +310,7 @@ CudaGenerator::CudaGenerator(std::shared_ptr<const EnsembleGenerator> cpu,
     m.comps = cpu_->components();
     m.n = cpu_->samples();
     m.device = kernels::cuda_device_description(options.device);
+    m.device_index = options.device;
     // plans on the device
     std::int64_t per_column = static_cast<std::int64_t>(m.comps.size()) *
                               (m.n * 4 + static_cast<std::int64_t>(sizeof(RecordPartials)));
