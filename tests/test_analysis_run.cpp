@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis_config.hpp"
 #include "ensemble_h5.hpp"
 #include "gustmc/analysis_output.hpp"
 #include "gustmc/cuda_generator.hpp"
@@ -23,19 +24,10 @@ using test::TempDir;
 
 namespace {
 
-RunConfig small(const std::string& path, std::vector<std::string> extra = {}) {
-  RunSettings s;
-  s.set("run.components", std::vector<std::string>{"u", "w"});
-  s.set("run.realizations", std::int64_t{40});
-  s.set("run.length_ft", 8000.0);  // 2000 samples at Dx = 4 ft
-  s.set("run.block_realizations", std::int64_t{16});
-  s.set("analysis.welch_segment", std::int64_t{256});
-  s.set("analysis.max_lag", std::int64_t{64});
-  s.set("loads.skip_s", 2.0);
-  s.set("output.path", path);
-  s.set("output.fsync", false);
-  for (const std::string& e : extra) s.set_assignment(e);
-  return resolve_run_config(s);
+RunConfig small(const std::string& path, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> e = {"run.block_realizations=16"};
+  e.insert(e.end(), extra.begin(), extra.end());
+  return test::small_analysis_config(path, 40, e);
 }
 
 RunSummary run(const RunConfig& c) {

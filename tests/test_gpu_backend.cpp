@@ -22,6 +22,7 @@
 #include <memory>
 #include <vector>
 
+#include "analysis_config.hpp"
 #include "dryden_fixtures.hpp"
 #include "ensemble_h5.hpp"
 #include "gustmc/analysis_output.hpp"
@@ -332,17 +333,7 @@ TEST(GpuBackend, UnportedMethodIsRefused) {
 // ---- device analysis --------------------------------------------------------------------------
 
 RunConfig analysis_config(const std::string& path, const std::vector<std::string>& extra) {
-  RunSettings s;
-  s.set("run.components", std::vector<std::string>{"u", "w"});
-  s.set("run.realizations", std::int64_t{600});
-  s.set("run.length_ft", 8000.0);  // 2000 samples at Dx = 4 ft
-  s.set("analysis.welch_segment", std::int64_t{256});
-  s.set("analysis.max_lag", std::int64_t{64});
-  s.set("loads.skip_s", 2.0);
-  s.set("output.path", path);
-  s.set("output.fsync", false);
-  for (const std::string& e : extra) s.set_assignment(e);
-  return resolve_run_config(s);
+  return test::small_analysis_config(path, 600, extra);
 }
 
 /// Largest |a - b| / bound over bins, bound of welch_segments_body.hpp for one record's sums or

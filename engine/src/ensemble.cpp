@@ -254,6 +254,12 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
 
   // The writer's loop, run on the calling thread (so that progress is reported there right after
   // each block is written): complete blocks in order, their moments added in realization order.
+  auto fail_writer = [&] {  // in a catch handler: the writer stops the run with its exception
+    std::lock_guard lock(mutex);
+    writer_failure = std::current_exception();
+    stop = true;
+    cv.notify_all();
+  };
   auto write_blocks = [&] {
     for (std::int64_t b = 0; b < n_blocks; ++b) {
       const int idx = static_cast<int>(b % 2);
@@ -283,10 +289,7 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
         write_s += seconds_since(t0);
         written += count;
       } catch (...) {
-        std::lock_guard lock(mutex);
-        writer_failure = std::current_exception();
-        stop = true;
-        cv.notify_all();
+        fail_writer();
         return;
       }
       {
@@ -301,10 +304,7 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
         try {
           options.progress(written.load(), total);
         } catch (...) {
-          std::lock_guard lock(mutex);
-          writer_failure = std::current_exception();
-          stop = true;
-          cv.notify_all();
+          fail_writer();
           return;
         }
       }
