@@ -1,5 +1,7 @@
-// Definition of GroupStatistics (only *_arch.cpp TUs include *_impl.hpp headers). Plain loops over
-// the 16 lanes with fixed trip counts: the compiler vectorizes them with the TU's arch flags.
+// Definition of GroupStatistics (only *_arch.cpp TUs include *_impl.hpp headers), written with
+// xsimd batches of the TU's arch: 16 lanes are one zmm of floats (avx512), two ymm (avx2) or four
+// xmm (sse2). The TU is compiled with -ffp-contract=off, so every arch (and the CUDA bodies)
+// rounds the same operations the same way.
 #pragma once
 #include <algorithm>
 #include <type_traits>
