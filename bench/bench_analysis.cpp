@@ -6,6 +6,7 @@
 // in memory (what `gustmc analyze` does after reading), and its fixed set-up cost.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include "gustmc/ensemble_analysis.hpp"
 #include "gustmc/ensemble_config.hpp"
 #include "gustmc/run_config.hpp"
+#include "gustmc/spectrum.hpp"
 
 using namespace gustmc;
 
@@ -150,8 +152,10 @@ void statistics_pass(benchmark::State& st, Part part) {
   o.dx = c.dx_ft;
   o.welch_segment = part == Part::psd ? 1024 : 0;
   o.max_lag = part == Part::acov ? 256 : 0;
+  // The default levels, 0 ... 5 sigma of u (MIL-F-8785C von Karman at the default point)
+  const double sigma_u = std::sqrt(ComponentSpectrum::make(Component::u, c.parameters).variance());
   if (part != Part::moments)
-    for (double h : c.analysis.levels_sigma) o.levels.push_back(h * 3.0);
+    for (double h : c.analysis.levels_sigma) o.levels.push_back(h * sigma_u);
   if (part == Part::psd || part == Part::acov) o.levels.clear();
   ComponentStatistics cs(Component::u, o);
   std::vector<RecordStatistics> rec(R);

@@ -107,6 +107,51 @@ TEST(GroupStatistics, EveryArchGivesTheDefinitionsBitForBit) {
   }
 }
 
+// Smooth records (slow sines of different phases and amplitudes, 1000 samples per period): most
+// tiles of 256 rows reach only some levels, and the sweeps of the others are skipped; the counts,
+// moments and extremes are still the definitions' bit for bit, including the pair that spans two
+// tiles.
+TEST(GroupStatistics, SkippedLevelsOfSmoothRecordsCountTheSame) {
+  const std::int64_t ld = G;
+  const std::vector<float> levels = {0.0f, 0.5f, 1.0f, 1.5f, 2.0f, 2.5f, 3.0f, 4.5f};
+  for (std::int64_t n : {257, 1024 + 37, 4 * 1024 + 255}) {
+    std::vector<float> x(std::size_t(n * ld));
+    for (std::int64_t k = 0; k < n; ++k)
+      for (int g = 0; g < G; ++g)
+        x[std::size_t(k * ld + g)] = float((0.5 + 0.2 * g) * std::sin(2.0 * 3.141592653589793 * double(k) / 1000.0 + 0.4 * g));
+    // a sample exactly on a level at a tile boundary (the pair (255, 256) spans two tiles)
+    x[std::size_t(256 * ld + 3)] = 1.0f;
+    const Reference ref = reference(x, n, ld, levels, 0);
+    std::int64_t crossings = 0;
+    for (std::int32_t c : ref.up) crossings += c;
+    EXPECT_GT(crossings, 0);
+    for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
+      if (!cpu_arch_available(arch)) continue;
+      double s1[G], s2[G], s3[G], s4[G];
+      float mx[G], mn[G];
+      std::vector<std::int32_t> up(levels.size() * G, -1), down(levels.size() * G, -1);
+      GroupStatisticsArgs a;
+      a.base = x.data();
+      a.n = n;
+      a.ld = ld;
+      a.levels = levels.data();
+      a.n_levels = int(levels.size());
+      a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4, a.max = mx, a.min = mn;
+      a.up = up.data();
+      a.down = down.data();
+      group_statistics(arch, a);
+      SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " n " << n);
+      EXPECT_EQ(up, ref.up);
+      EXPECT_EQ(down, ref.down);
+      for (int g = 0; g < G; ++g) {
+        EXPECT_EQ(s4[g], ref.s4[g]);
+        EXPECT_EQ(mx[g], ref.max[g]);
+        EXPECT_EQ(mn[g], ref.min[g]);
+      }
+    }
+  }
+}
+
 // A test that can fail: the crossings at 0 of a record that alternates sign every sample are n - 1
 // transitions, half up and half down; a kernel that compared with > instead of >= or dropped the
 // last pair of a tile would miss some.

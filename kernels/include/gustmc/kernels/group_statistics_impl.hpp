@@ -34,6 +34,7 @@ struct Moments {
   static constexpr int NF = G / int(F::size), ND = G / int(D::size);
   D s1[ND], s2[ND], s3[ND], s4[ND];
   F mx[NF], mn[NF];
+  F tile_mx[NF], tile_mn[NF];  ///< extremes of the last tile passed to moments()
   explicit Moments(const float* first_row) {
     for (int j = 0; j < ND; ++j) s1[j] = s2[j] = s3[j] = s4[j] = D(0.0);
     for (int j = 0; j < NF; ++j) mx[j] = mn[j] = F::load_unaligned(first_row + j * F::size);
@@ -52,16 +53,20 @@ struct Moments {
   }
 };
 
+/// Rows [0, rows) (rows >= 1) of a tile. The extremes are taken per tile (tile_mx, tile_mn: the
+/// crossing sweeps skip the levels no lane reaches) and merged into the record's; the merge keeps
+/// the earlier of equal values, as the running std::max / std::min does, so the bits are the same.
 template <class Arch>
 inline void moments(const float* base, std::int64_t rows, std::int64_t ld, Moments<Arch>& m) {
   using F = typename Moments<Arch>::F;
   using D = typename Moments<Arch>::D;
+  for (int j = 0; j < Moments<Arch>::NF; ++j) m.tile_mx[j] = m.tile_mn[j] = F::load_unaligned(base + j * F::size);
   for (std::int64_t k = 0; k < rows; ++k) {
     const float* row = base + k * ld;
     for (int j = 0; j < Moments<Arch>::NF; ++j) {
       const F f = F::load_unaligned(row + j * F::size);
-      m.mx[j] = xsimd::select(m.mx[j] < f, f, m.mx[j]);  // std::max(mx, f)
-      m.mn[j] = xsimd::select(f < m.mn[j], f, m.mn[j]);  // std::min(mn, f)
+      m.tile_mx[j] = xsimd::select(m.tile_mx[j] < f, f, m.tile_mx[j]);  // std::max(mx, f)
+      m.tile_mn[j] = xsimd::select(f < m.tile_mn[j], f, m.tile_mn[j]);  // std::min(mn, f)
     }
     for (int j = 0; j < Moments<Arch>::ND; ++j) {
       const D v = load_widened<Arch>(row + j * D::size), v2 = v * v;
@@ -71,13 +76,17 @@ inline void moments(const float* base, std::int64_t rows, std::int64_t ld, Momen
       m.s4[j] += v2 * v2;
     }
   }
+  for (int j = 0; j < Moments<Arch>::NF; ++j) {
+    m.mx[j] = xsimd::select(m.mx[j] < m.tile_mx[j], m.tile_mx[j], m.mx[j]);
+    m.mn[j] = xsimd::select(m.tile_mn[j] < m.mn[j], m.tile_mn[j], m.mn[j]);
+  }
 }
 
 /// Adds to a.up / a.down[level][16] the crossings of +-levels[level] between samples k and k + 1,
 /// k in [k0, k1) (k1 - k0 <= 2^24: the counts are kept exactly in float lanes, in registers). With
 /// ge_k = (x_k >= y): x_k < y <= x_{k+1} is !ge_k & ge_{k+1} (the data are never NaN), so each
 /// sample is compared once per sign.
-template <class Arch>
+template <class Arch, bool Up, bool Down>
 inline void crossings(const GroupStatisticsArgs& a, int level, std::int64_t k0, std::int64_t k1) {
   using F = xsimd::batch<float, Arch>;
   constexpr int G = statistics_group;
@@ -96,11 +105,16 @@ inline void crossings(const GroupStatisticsArgs& a, int level, std::int64_t k0, 
     const float* next = a.base + (k + 1) * a.ld;
     for (int j = 0; j < NF; ++j) {
       const F q = F::load_unaligned(next + j * F::size);
-      const auto ge_q = q >= y, le_q = q <= ny;
-      up[j] = xsimd::select(ge_q & !ge[j], up[j] + one, up[j]);
-      down[j] = xsimd::select(le_q & !le[j], down[j] + one, down[j]);
-      ge[j] = ge_q;
-      le[j] = le_q;
+      if constexpr (Up) {
+        const auto ge_q = q >= y;
+        up[j] = xsimd::select(ge_q & !ge[j], up[j] + one, up[j]);
+        ge[j] = ge_q;
+      }
+      if constexpr (Down) {
+        const auto le_q = q <= ny;
+        down[j] = xsimd::select(le_q & !le[j], down[j] + one, down[j]);
+        le[j] = le_q;
+      }
     }
   }
   for (int j = 0; j < NF; ++j) {
@@ -178,9 +192,38 @@ void GroupStatistics::operator()(Arch, const GroupStatisticsArgs& a) const {
   for (std::int64_t t0 = 0; t0 < a.n; t0 += kTile) {
     const std::int64_t t1 = std::min(a.n, t0 + kTile);
     group_detail::moments(a.base + t0 * a.ld, t1 - t0, a.ld, m);
-    // Crossings between samples k and k + 1, k in [t0, t1) (the last tile stops at n - 1).
+    // Crossings between samples k and k + 1, k in [t0, t1) (the last tile stops at n - 1). A
+    // sign of a level is swept only where some lane's samples t0 ... k_end straddle it: an
+    // up-crossing of y needs min < y <= max, a down-crossing of -y needs min <= -y < max. The
+    // high levels of a smooth record are skipped in most tiles; the counts are the same.
     const std::int64_t k_end = std::min(t1, a.n - 1);
-    for (int i = 0; i < a.n_levels; ++i) group_detail::crossings<Arch>(a, i, t0, k_end);
+    if (k_end <= t0) continue;
+    using F = xsimd::batch<float, Arch>;
+    constexpr int NF = G / int(F::size);
+    F lo[NF], hi[NF];
+    for (int j = 0; j < NF; ++j) {
+      lo[j] = m.tile_mn[j];
+      hi[j] = m.tile_mx[j];
+      if (k_end == t1) {  // the first sample of the next tile ends the tile's last pair
+        const F f = F::load_unaligned(a.base + t1 * a.ld + j * F::size);
+        lo[j] = xsimd::select(f < lo[j], f, lo[j]);  // xsimd::min/max: GCC 12 -Wmaybe-uninitialized
+        hi[j] = xsimd::select(hi[j] < f, f, hi[j]);
+      }
+    }
+    for (int i = 0; i < a.n_levels; ++i) {
+      const F y(a.levels[i]), ny(-a.levels[i]);
+      bool up = false, down = false;
+      for (int j = 0; j < NF; ++j) {
+        up |= xsimd::any((lo[j] < y) & (hi[j] >= y));
+        down |= xsimd::any((lo[j] <= ny) & (hi[j] > ny));
+      }
+      if (up && down)
+        group_detail::crossings<Arch, true, true>(a, i, t0, k_end);
+      else if (up)
+        group_detail::crossings<Arch, true, false>(a, i, t0, k_end);
+      else if (down)
+        group_detail::crossings<Arch, false, true>(a, i, t0, k_end);
+    }
   }
   m.store(a);
   if (a.lagged) group_detail::lagged_products<Arch>(a);
