@@ -174,6 +174,17 @@ TEST(AnalysisRun, StatisticsStoreKeepsTheFirstRowsAndTheSameAnalysis) {
   const RunSummary stats = run(small(dir / "stats.h5", {"output.store=statistics",
                                                         "output.keep_histories=4"}));
   expect_same(*full.analysis, *stats.analysis);
+  // The run's own moments (the summary, the sigma_hat attributes): from the engine's pass over the
+  // stored rows, from the analysis' records for the others (provides_realization_sums), and from
+  // the engine alone without an analysis: the same bits.
+  const RunSummary plain = run(small(dir / "plain.h5", {"analysis.enabled=false"}));
+  ASSERT_EQ(stats.write.stats.moments.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(stats.write.stats.moments[c].sum, full.write.stats.moments[c].sum);
+    EXPECT_EQ(stats.write.stats.moments[c].sum_squares, full.write.stats.moments[c].sum_squares);
+    EXPECT_EQ(stats.write.stats.moments[c].sum_squares, plain.write.stats.moments[c].sum_squares);
+    EXPECT_EQ(stats.write.stats.moments[c].count, plain.write.stats.moments[c].count);
+  }
   H5File f(dir / "stats.h5"), g(dir / "full.h5");
   EXPECT_EQ(f.shape("/w"), (std::vector<hsize_t>{4, 2000}));
   EXPECT_EQ(f.shape("/loads/delta_nz"), (std::vector<hsize_t>{4, 2000}));

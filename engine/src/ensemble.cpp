@@ -45,7 +45,8 @@ double thread_cpu_s() {
 /// own granule buffer) and realizations [r0, r0 + readable) may be read from it.
 void moments_and_rows(BlockSink& sink, std::int64_t row, std::int64_t block_rows, Component c,
                       const float* src, std::int64_t ld, std::int64_t readable, std::int64_t N,
-                      std::int64_t r0, std::int64_t r1, double* sum1, double* sum2) {
+                      std::int64_t r0, std::int64_t r1, double* sum1, double* sum2,
+                      bool sums_from_sink) {
   thread_local std::vector<float> scratch;  // rows nobody wants (padding, not stored)
   const kernels::CpuArch arch = kernels::default_cpu_arch();
   for (std::int64_t q0 = r0; q0 < r1; q0 += 16) {
@@ -57,8 +58,8 @@ void moments_and_rows(BlockSink& sink, std::int64_t row, std::int64_t block_rows
       dst[j] = q0 + j < q1 ? sink.row_destination(row, block_rows, q0 + j, c) : nullptr;
       any |= dst[j] != nullptr;
     }
-    if (!any) {
-      kernels::realization_sums(arch, x, ld, N, 0, q1 - q0, sum1 + q0, sum2 + q0);
+    if (!any) {  // no rows to copy: only the sums, unless the sink computes them anyway
+      if (!sums_from_sink) kernels::realization_sums(arch, x, ld, N, 0, q1 - q0, sum1 + q0, sum2 + q0);
       continue;
     }
     if (q0 - r0 + 16 <= readable) {  // the whole group is readable: one fused pass
@@ -206,6 +207,9 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   // a block's sums to the totals in realization order before writing it, blocks in order, so
   // the moments depend only on the data.
   const std::size_t per_slot = C * static_cast<std::size_t>(block);
+  std::vector<char> sums_from_sink(C);
+  for (std::size_t c = 0; c < C; ++c)
+    sums_from_sink[c] = sink.provides_realization_sums(stats.moments[c].component);
   std::vector<double> s1(2 * per_slot), s2(s1.size());
 
   // The run as one stream of granules (block b = granules [b G, (b + 1) G)), taken in order by
@@ -354,13 +358,19 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
             const std::size_t at = idx * per_slot + c * static_cast<std::size_t>(block);
             moments_and_rows(sink, row, view.n_realizations, comp, sub[comp], sub.ld,
                              into_block ? view.ld - r0 : g, view.n_samples, r0, r1,
-                             s1.data() + at, s2.data() + at);
+                             s1.data() + at, s2.data() + at, sums_from_sink[c]);
           }
           const double t2 = thread_cpu_s();
           if (into_block)
             sink.prepare_rows(row, r0, r1, view);
           else
             sink.prepare_granule(row, view.n_realizations, r0, r1, sub);
+          for (std::size_t c = 0; c < C; ++c)
+            if (sums_from_sink[c]) {
+              const std::size_t at = idx * per_slot + c * static_cast<std::size_t>(block);
+              sink.realization_sums(row, r0, r1, stats.moments[c].component, s1.data() + at + r0,
+                                    s2.data() + at + r0);
+            }
           kernel_s += t1 - t0;
           moments_s += t2 - t1;
           prepare_s += thread_cpu_s() - t2;

@@ -416,6 +416,31 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
   s.prepared += m;
 }
 
+bool EnsembleAnalysis::provides_realization_sums(Component c) const {
+  for (std::size_t ch = 0; ch < components_.size(); ++ch)
+    if (components_[ch] == c) return stats_[ch].options().skip_samples == 0;
+  return false;
+}
+
+void EnsembleAnalysis::realization_sums(std::int64_t row, std::int64_t begin, std::int64_t end,
+                                        Component c, double* sum1, double* sum2) {
+  std::size_t ch = 0;
+  while (ch < components_.size() && components_[ch] != c) ++ch;
+  const Slot* slot = nullptr;
+  {
+    std::lock_guard lock(slots_mutex_);
+    for (const auto& s : slots_)
+      if (s->row == row) slot = s.get();
+  }
+  if (!slot || ch == components_.size())
+    throw Error(Errc::invalid_input, "analysis", "realization sums asked before the rows were prepared");
+  for (std::int64_t r = begin; r < end; ++r) {
+    const RecordStatistics& o = slot->records[ch][std::size_t(r)];
+    sum1[r - begin] = o.s1;
+    sum2[r - begin] = o.s2;
+  }
+}
+
 void EnsembleAnalysis::write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) {
   Slot* prepared = nullptr;
   {

@@ -746,6 +746,13 @@ class TeeSink final : public BlockSink {
       file_.prepare_granule(row, std::min(rows, stored_ - row), begin, kept_end, granule);
     if (also_) also_->prepare_granule(row, rows, begin, end, granule);
   }
+  bool provides_realization_sums(Component c) const override {
+    return also_ && also_->provides_realization_sums(c);
+  }
+  void realization_sums(std::int64_t row, std::int64_t begin, std::int64_t end, Component c,
+                        double* sum1, double* sum2) override {
+    also_->realization_sums(row, begin, end, c, sum1, sum2);
+  }
   bool reads_block() const override {
     return file_.reads_block() || (also_ && also_->reads_block());
   }

@@ -112,6 +112,20 @@ class BlockSink {
                                std::int64_t end, const BatchView<float>& granule) {
     (void)row, (void)rows, (void)begin, (void)end, (void)granule;
   }
+  /// Whether the sink computes, in prepare_rows / prepare_granule, each realization's sums of x
+  /// and x^2 of component c over all its samples (double, in sample order: the bits of
+  /// run_ensemble's own moments pass), so that run_ensemble can take them from realization_sums
+  /// instead of reading the data once more (the in-situ analysis: 0.3 ns per sample and core).
+  virtual bool provides_realization_sums(Component c) const {
+    (void)c;
+    return false;
+  }
+  /// Those sums of realizations [begin, end) of the block at `row`, into sum1 / sum2[r - begin];
+  /// called by the thread that prepared them, right after, for each c provided.
+  virtual void realization_sums(std::int64_t row, std::int64_t begin, std::int64_t end, Component c,
+                                double* sum1, double* sum2) {
+    (void)row, (void)begin, (void)end, (void)c, (void)sum1, (void)sum2;
+  }
 };
 
 /// Copies realizations [r0, r0 + rows) (rows <= 16) of one component of an SoA block

@@ -138,6 +138,10 @@ class EnsembleAnalysis final : public BlockSink {
                        const BatchView<float>& granule) override;
   /// Never reads the block once its realizations were prepared (prepare_rows or prepare_granule).
   bool reads_block() const override { return false; }
+  /// The gust components' records hold sum x and sum x^2 over every sample (no skip).
+  bool provides_realization_sums(Component c) const override;
+  void realization_sums(std::int64_t row, std::int64_t begin, std::int64_t end, Component c,
+                        double* sum1, double* sum2) override;
   void write_block(std::int64_t row, std::int64_t count, const BatchView<float>& block) override;
   /// Records computed elsewhere (the CUDA backend's device reduction), merged as write_block
   /// merges its own: records[ch][i] is channel ch's record of realization realizations() + i,
