@@ -59,6 +59,43 @@ Reference reference(const std::vector<float>& x, std::int64_t n, std::int64_t ld
   return r;
 }
 
+/// The kernel on `arch`, its outputs in a Reference (counters and lagged sums pre-filled with
+/// garbage: the kernel must overwrite them).
+Reference kernel(CpuArch arch, const std::vector<float>& x, std::int64_t n, std::int64_t ld,
+                 const std::vector<float>& levels, std::int64_t lags) {
+  Reference r;
+  r.up.assign(levels.size() * G, -1);
+  r.down.assign(levels.size() * G, -1);
+  r.lagged.assign(std::size_t(lags) * G, -1.0);
+  GroupStatisticsArgs a;
+  a.base = x.data();
+  a.n = n;
+  a.ld = ld;
+  a.levels = levels.data();
+  a.n_levels = int(levels.size());
+  a.s1 = r.s1, a.s2 = r.s2, a.s3 = r.s3, a.s4 = r.s4, a.max = r.max, a.min = r.min;
+  a.up = r.up.data();
+  a.down = r.down.data();
+  a.lagged = lags ? r.lagged.data() : nullptr;
+  a.lags = lags;
+  group_statistics(arch, a);
+  return r;
+}
+
+void expect_equal(const Reference& got, const Reference& ref) {
+  for (int g = 0; g < G; ++g) {
+    EXPECT_EQ(got.s1[g], ref.s1[g]);
+    EXPECT_EQ(got.s2[g], ref.s2[g]);
+    EXPECT_EQ(got.s3[g], ref.s3[g]);
+    EXPECT_EQ(got.s4[g], ref.s4[g]);
+    EXPECT_EQ(got.max[g], ref.max[g]);
+    EXPECT_EQ(got.min[g], ref.min[g]);
+  }
+  EXPECT_EQ(got.up, ref.up);
+  EXPECT_EQ(got.down, ref.down);
+  EXPECT_EQ(got.lagged, ref.lagged);
+}
+
 TEST(GroupStatistics, EveryArchGivesTheDefinitionsBitForBit) {
   const std::int64_t ld = 48;  // 16 lanes used of 48, the rest must not be read into the results
   std::mt19937 rng(20261214);
@@ -74,34 +111,8 @@ TEST(GroupStatistics, EveryArchGivesTheDefinitionsBitForBit) {
       const Reference ref = reference(x, n, ld, levels, lags);
       for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
         if (!cpu_arch_available(arch)) continue;
-        double s1[G], s2[G], s3[G], s4[G];
-        float mx[G], mn[G];
-        std::vector<std::int32_t> up(levels.size() * G, -1), down(levels.size() * G, -1);
-        std::vector<double> lagged(std::size_t(lags) * G, -1.0);
-        GroupStatisticsArgs a;
-        a.base = x.data();
-        a.n = n;
-        a.ld = ld;
-        a.levels = levels.data();
-        a.n_levels = int(levels.size());
-        a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4, a.max = mx, a.min = mn;
-        a.up = up.data();
-        a.down = down.data();
-        a.lagged = lags ? lagged.data() : nullptr;
-        a.lags = lags;
-        group_statistics(arch, a);
         SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " n " << n << " lags " << lags);
-        for (int g = 0; g < G; ++g) {
-          EXPECT_EQ(s1[g], ref.s1[g]);
-          EXPECT_EQ(s2[g], ref.s2[g]);
-          EXPECT_EQ(s3[g], ref.s3[g]);
-          EXPECT_EQ(s4[g], ref.s4[g]);
-          EXPECT_EQ(mx[g], ref.max[g]);
-          EXPECT_EQ(mn[g], ref.min[g]);
-        }
-        EXPECT_EQ(up, ref.up);
-        EXPECT_EQ(down, ref.down);
-        EXPECT_EQ(lagged, ref.lagged);
+        expect_equal(kernel(arch, x, n, ld, levels, lags), ref);
       }
     }
   }
@@ -127,27 +138,8 @@ TEST(GroupStatistics, SkippedLevelsOfSmoothRecordsCountTheSame) {
     EXPECT_GT(crossings, 0);
     for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
       if (!cpu_arch_available(arch)) continue;
-      double s1[G], s2[G], s3[G], s4[G];
-      float mx[G], mn[G];
-      std::vector<std::int32_t> up(levels.size() * G, -1), down(levels.size() * G, -1);
-      GroupStatisticsArgs a;
-      a.base = x.data();
-      a.n = n;
-      a.ld = ld;
-      a.levels = levels.data();
-      a.n_levels = int(levels.size());
-      a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4, a.max = mx, a.min = mn;
-      a.up = up.data();
-      a.down = down.data();
-      group_statistics(arch, a);
       SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " n " << n);
-      EXPECT_EQ(up, ref.up);
-      EXPECT_EQ(down, ref.down);
-      for (int g = 0; g < G; ++g) {
-        EXPECT_EQ(s4[g], ref.s4[g]);
-        EXPECT_EQ(mx[g], ref.max[g]);
-        EXPECT_EQ(mn[g], ref.min[g]);
-      }
+      expect_equal(kernel(arch, x, n, ld, levels, 0), ref);
     }
   }
 }
@@ -160,27 +152,14 @@ TEST(GroupStatistics, AlternatingRecordCountsEveryCrossing) {
   std::vector<float> x(std::size_t(n * ld));
   for (std::int64_t k = 0; k < n; ++k)
     for (int g = 0; g < G; ++g) x[std::size_t(k * ld + g)] = (k + g) % 2 ? 1.0f : -1.0f;
-  const float level = 0.0f;
   for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
     if (!cpu_arch_available(arch)) continue;
-    double s[4][G];
-    float mx[G], mn[G];
-    std::int32_t up[G], down[G];
-    GroupStatisticsArgs a;
-    a.base = x.data();
-    a.n = n;
-    a.ld = ld;
-    a.levels = &level;
-    a.n_levels = 1;
-    a.s1 = s[0], a.s2 = s[1], a.s3 = s[2], a.s4 = s[3], a.max = mx, a.min = mn;
-    a.up = up;
-    a.down = down;
-    group_statistics(arch, a);
+    const Reference r = kernel(arch, x, n, ld, {0.0f}, 0);
     for (int g = 0; g < G; ++g) {
       // 768 transitions: lanes starting at -1 go up first (384 up, 384 down), others down first.
-      EXPECT_EQ(up[g], 384) << g;
-      EXPECT_EQ(down[g], 384) << g;
-      EXPECT_EQ(s[1][g], double(n));
+      EXPECT_EQ(r.up[std::size_t(g)], 384) << g;
+      EXPECT_EQ(r.down[std::size_t(g)], 384) << g;
+      EXPECT_EQ(r.s2[g], double(n));
     }
   }
 }
