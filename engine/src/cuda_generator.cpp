@@ -157,22 +157,10 @@ struct CudaGenerator::Impl {
       const auto& chans = dryden->channels();
       for (std::size_t c = 0; c < chans.size(); ++c) {
         const DrydenChannelPlan& ch = chans[c];
-        kernels::DrydenChannelArgs a;
-        a.coeffs = &coeffs[c];
+        kernels::DrydenChannelArgs a = dryden_channel_args(ch, coeffs[c], n, cap, seed, r0, 0, width);
         const int im = index_of(ch.main), ir = ch.has_rate ? index_of(ch.rate) : -1;
         a.out_main = ch.store_main && im >= 0 ? s.out[static_cast<std::size_t>(im)].get() : nullptr;
         a.out_rate = ir >= 0 ? s.out[static_cast<std::size_t>(ir)].get() : nullptr;
-        a.rate_by_difference = ch.rate_by_difference;
-        a.main_delayed = ch.main_delayed;
-        a.lag = ch.delay.samples;
-        a.rate_scale = static_cast<float>(ch.rate_scale);
-        a.pre_roll = ch.pre_roll;
-        a.n_samples = n;
-        a.ld = cap;
-        a.seed = seed;
-        a.first_realization = r0;
-        a.column_begin = 0;
-        a.column_end = width;
         cu::dryden_channel_enqueue(a, s.stream.get());
       }
     }

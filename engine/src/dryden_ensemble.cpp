@@ -49,6 +49,27 @@ DrydenEnsemble::DrydenEnsemble(const DrydenEnsembleConfig& cfg) {
   for (const DrydenChannelPlan& ch : channels_) coeffs_.push_back(dryden_channel_coefficients(ch));
 }
 
+kernels::DrydenChannelArgs dryden_channel_args(const DrydenChannelPlan& ch,
+                                               const kernels::DrydenChannelCoeffs& coeffs,
+                                               std::int64_t n_samples, std::int64_t ld,
+                                               std::uint64_t seed, std::uint64_t first,
+                                               std::int64_t column_begin, std::int64_t column_end) {
+  kernels::DrydenChannelArgs a;
+  a.coeffs = &coeffs;
+  a.rate_by_difference = ch.rate_by_difference;
+  a.main_delayed = ch.main_delayed;
+  a.lag = ch.delay.samples;
+  a.rate_scale = static_cast<float>(ch.rate_scale);
+  a.pre_roll = ch.pre_roll;
+  a.n_samples = n_samples;
+  a.ld = ld;
+  a.seed = seed;
+  a.first_realization = first;
+  a.column_begin = column_begin;
+  a.column_end = column_end;
+  return a;
+}
+
 kernels::DrydenChannelCoeffs dryden_channel_coefficients(const DrydenChannelPlan& ch) {
   kernels::DrydenChannelCoeffs k;
   const DiscreteSystem& s = ch.system;
@@ -95,21 +116,11 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
   for (std::int64_t b = 0; b < blocks; ++b) {
     for (std::size_t c = 0; c < channels_.size(); ++c) {
       const DrydenChannelPlan& ch = channels_[c];
-      kernels::DrydenChannelArgs a;
-      a.coeffs = &coeffs_[c];
+      kernels::DrydenChannelArgs a = dryden_channel_args(ch, coeffs_[c], n_samples_, out.ld, seed,
+                                                         first, b * block,
+                                                         std::min(padded, (b + 1) * block));
       a.out_main = ch.store_main ? out[ch.main] : nullptr;
       a.out_rate = ch.has_rate ? out[ch.rate] : nullptr;
-      a.rate_by_difference = ch.rate_by_difference;
-      a.main_delayed = ch.main_delayed;
-      a.lag = ch.delay.samples;
-      a.rate_scale = static_cast<float>(ch.rate_scale);
-      a.pre_roll = ch.pre_roll;
-      a.n_samples = n_samples_;
-      a.ld = out.ld;
-      a.seed = seed;
-      a.first_realization = first;
-      a.column_begin = b * block;
-      a.column_end = std::min(padded, (b + 1) * block);
       kernels::dryden_channel_cpu(arch_, a);
     }
   }
