@@ -48,6 +48,18 @@ struct CaptureSink final : BlockSink {
   int fail_at_call = -1;
 };
 
+/// Run options: seed, first realization, count, block size, threads.
+EnsembleRunOptions options(std::uint64_t seed, std::uint64_t first, std::int64_t realizations,
+                           std::int64_t block, int threads) {
+  EnsembleRunOptions o;
+  o.seed = seed;
+  o.first_realization = first;
+  o.realizations = realizations;
+  o.block_realizations = block;
+  o.threads = threads;
+  return o;
+}
+
 TEST(EnsembleBuffer, AlignedAndPaddedToTheGranule) {
   const PatternEnsemble g(kComps, 33, 5.0, 8);
   EXPECT_EQ(realization_granule(g), 16);  // lcm(8 lanes, 16 floats = 64 bytes)
@@ -91,12 +103,7 @@ TEST(RunEnsemble, BitIdenticalWhateverBlockSizeAndThreads) {
   for (std::int64_t block : {1, 16, 20, 33, 77, 500})
     for (int threads : {1, 2}) {
       CaptureSink sink(R, N, kComps);
-      EnsembleRunOptions o;
-      o.seed = 9;
-      o.first_realization = 5;
-      o.realizations = R;
-      o.block_realizations = block;
-      o.threads = threads;
+      EnsembleRunOptions o = options(9, 5, R, block, threads);
       const EnsembleRunStats st = run_ensemble(g, o, sink);
       EXPECT_EQ(st.realizations, R);
       EXPECT_EQ(st.block_realizations, std::min<std::int64_t>(block, R));
@@ -235,12 +242,7 @@ TEST(RunEnsemble, PrepareRowsSeesEveryRealizationOnceFinalAndBeforeItsBlock) {
   for (std::int64_t block : {1, 16, 20, 48, 77})
     for (int threads : {1, 2, 3}) {
       PrepareSink sink(4, 7, kComps);
-      EnsembleRunOptions o;
-      o.seed = 4;
-      o.first_realization = 7;
-      o.realizations = 77;
-      o.block_realizations = block;
-      o.threads = threads;
+      EnsembleRunOptions o = options(4, 7, 77, block, threads);
       run_ensemble(g, o, sink);
       EXPECT_TRUE(sink.all_values_final) << block << " " << threads;
       EXPECT_TRUE(sink.once_each) << block << " " << threads;
@@ -270,12 +272,7 @@ TEST(RunEnsemble, MomentsAreTheOrderedSumsWhateverThreadsAndBlocks) {
     for (std::int64_t block : {1, 16, 20, 77})
       for (int threads : {1, 2}) {
         CaptureSink sink(R, N, kComps);
-        EnsembleRunOptions o;
-        o.seed = 9;
-        o.first_realization = 5;
-        o.realizations = R;
-        o.block_realizations = block;
-        o.threads = threads;
+        EnsembleRunOptions o = options(9, 5, R, block, threads);
         const EnsembleRunStats st = run_ensemble(g, o, sink);
         EXPECT_EQ(st.moments[c].sum, sum) << block << " " << threads;
         EXPECT_EQ(st.moments[c].sum_squares, sum_squares) << block << " " << threads;
@@ -310,12 +307,7 @@ TEST(RunEnsemble, RowDestinationsGetTheRowsAndTheFusedMomentsKeepTheirBits) {
     for (int threads : {1, 2}) {
       RowSink rows(R, N, kComps, wanted);
       CaptureSink plain(R, N, kComps);
-      EnsembleRunOptions o;
-      o.seed = 9;
-      o.first_realization = 5;
-      o.realizations = R;
-      o.block_realizations = block;
-      o.threads = threads;
+      EnsembleRunOptions o = options(9, 5, R, block, threads);
       const EnsembleRunStats a = run_ensemble(g, o, rows), b = run_ensemble(g, o, plain);
       for (std::size_t c = 0; c < kComps.size(); ++c) {
         EXPECT_EQ(a.moments[c].sum, b.moments[c].sum) << block << " " << threads;
@@ -380,12 +372,7 @@ TEST(RunEnsemble, SinksThatDoNotReadTheBlockGetGranulesAndTheSameBits) {
     for (int threads : {1, 2, 3}) {
       GranuleSink granules(R, N, kComps, 9, 5);
       CaptureSink plain(R, N, kComps);
-      EnsembleRunOptions o;
-      o.seed = 9;
-      o.first_realization = 5;
-      o.realizations = R;
-      o.block_realizations = block;
-      o.threads = threads;
+      EnsembleRunOptions o = options(9, 5, R, block, threads);
       const EnsembleRunStats a = run_ensemble(g, o, granules), b = run_ensemble(g, o, plain);
       EXPECT_FALSE(granules.prepare_rows_called);
       EXPECT_TRUE(granules.values_ok) << block << " " << threads;
@@ -448,12 +435,7 @@ TEST(RunEnsemble, SosPlanIsBitIdenticalAcrossThreadsBlocksAndSubRanges) {
   const SosEnsemble g(cfg);
   auto run = [&](std::uint64_t first, std::int64_t count, std::int64_t block, int threads) {
     CaptureSink sink(count, 300, cfg.components);
-    EnsembleRunOptions o;
-    o.seed = 3;
-    o.first_realization = first;
-    o.realizations = count;
-    o.block_realizations = block;
-    o.threads = threads;
+    EnsembleRunOptions o = options(3, first, count, block, threads);
     run_ensemble(g, o, sink);
     return sink;
   };
