@@ -328,7 +328,7 @@ struct EnsembleAnalysis::Slot {
 EnsembleAnalysis::~EnsembleAnalysis() = default;
 
 EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_t rows,
-                                                   std::int64_t n_samples, bool loads_buffer) {
+                                                   std::int64_t n_samples) {
   std::lock_guard lock(slots_mutex_);
   Slot* free = nullptr;
   for (auto& s : slots_) {
@@ -341,10 +341,9 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
   free->ld = rows;
   free->records.resize(stats_.size());
   for (auto& r : free->records) r.resize(std::size_t(rows));
-  // The block's response histories: where prepare_rows computes them, and where prepare_granule
-  // copies them for the /loads sink; not held at all otherwise (10^6-sample records: 8 MB per
-  // realization and output).
-  if (loads_ && loads_buffer)
+  // The block's response histories, where prepare_granule copies them for the /loads sink; not
+  // held at all otherwise (10^6-sample records: 8 MB per realization and output).
+  if (loads_ && loads_sink_)
     free->loads.assign(std::size_t(loads_->system.n_outputs * n_samples * rows), 0.0f);
   else
     free->loads.clear();
@@ -353,27 +352,11 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
 
 void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                                     const BatchView<float>& block) {
-  Slot& s = slot_for(row, block.ld, block.n_samples, true);
-  std::size_t ch = 0;
-  for (Component c : components_) {
-    if (!block[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
-    stats_[ch].compute_records(block[c], block.n_samples, block.ld, begin, end, row,
-                               s.records[ch].data() + begin);
-    ++ch;
-  }
-  if (loads_) {
-    const std::size_t per = std::size_t(block.n_samples * block.ld);
-    std::vector<float*> outs;
-    for (int i = 0; i < loads_->system.n_outputs; ++i) outs.push_back(s.loads.data() + std::size_t(i) * per);
-    run_loads_response_range(*loads_, block, begin, end, outs.data());
-    for (float* o : outs) {
-      stats_[ch].compute_records(o, block.n_samples, block.ld, begin, end, row,
-                                 s.records[ch].data() + begin);
-      ++ch;
-    }
-  }
-  std::lock_guard lock(slots_mutex_);
-  s.prepared += end - begin;
+  BatchView<float> rows = block;  // realizations [begin, end) of the block, as a granule
+  for (auto& p : rows.component)
+    if (p) p += begin;
+  rows.n_realizations = end - begin;
+  prepare_granule(row, block.ld, begin, end, rows);
 }
 
 void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
@@ -381,7 +364,7 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
   const std::int64_t m = end - begin;
   if (begin < 0 || end > rows || m <= 0)
     throw Error(Errc::invalid_input, "analysis", "granule outside its block");
-  Slot& s = slot_for(row, rows, granule.n_samples, bool(loads_sink_));
+  Slot& s = slot_for(row, rows, granule.n_samples);
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");

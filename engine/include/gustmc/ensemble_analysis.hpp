@@ -164,7 +164,7 @@ class EnsembleAnalysis final : public BlockSink {
   std::optional<LoadsModel> loads_;
   std::vector<float> load_buffer_;
   struct Slot;  // the per-record results of one block in flight (prepare_rows -> write_block)
-  Slot& slot_for(std::int64_t row, std::int64_t rows, std::int64_t n_samples, bool loads_buffer);
+  Slot& slot_for(std::int64_t row, std::int64_t rows, std::int64_t n_samples);
   std::mutex slots_mutex_;
   std::vector<std::unique_ptr<Slot>> slots_;
   std::int64_t realizations_ = 0;
