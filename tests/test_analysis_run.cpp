@@ -86,6 +86,22 @@ TEST(AnalysisRun, InSituEqualsAnalyzeOfTheStoredFile) {
   EXPECT_EQ(g.attr_string("/analysis", "source"), "gustmc analyze");
 }
 
+// A Dryden run generates its granules channel by channel (w with q in one pass, u alone), each
+// analysed while in cache (prepare_components), the loads response once both are there: the same
+// bits as the analysis of the stored file, which takes whole blocks.
+TEST(AnalysisRun, DrydenChannelByChannelEqualsAnalyzeOfTheStoredFile) {
+  TempDir dir;
+  const RunConfig c = small(dir / "d.h5", {"generator.method=dryden-exact", "turbulence.model=dryden",
+                                           "run.components=u,w,q", "generator.rate_method=filter"});
+  const auto gen = make_generator(c);
+  ASSERT_EQ(gen->component_groups().size(), 2u);
+  const RunSummary r = run_with_analysis(c, *gen);
+  ASSERT_TRUE(r.analysis);
+  ASSERT_EQ(r.analysis->channels.size(), 5u);  // u, w, q, delta_nz, q (the pitch rate)
+  const FileAnalysis fa = analyze_ensemble_file(dir / "d.h5", {}, 24);
+  expect_same(*r.analysis, fa.results);
+}
+
 // The statistics of a block prepared granule by granule from contiguous copies (as run_ensemble's
 // per-thread buffers deliver them), in any order, equal those computed by write_block alone; the
 // loads histories handed on are the same values.

@@ -56,6 +56,43 @@ TEST(DrydenEnsemble, BitsDoNotDependOnChunkingOrThreads) {
   omp_set_num_threads(2);
 }
 
+TEST(DrydenEnsemble, ComponentGroupsGenerateAloneWithTheSameBits) {
+  for (RateMethod m : {RateMethod::differences, RateMethod::filter}) {
+    const DrydenEnsemble g(all_six(DrydenFilter::exact, m));
+    const auto groups = g.component_groups();
+    ASSERT_EQ(groups.size(), 4u);  // u; v with r; w with q; p
+    const std::int64_t count = 40;
+    Batch whole(g, count);
+    g.generate(11, 500, count, whole.view);
+    std::size_t covered = 0;
+    for (const auto& group : groups) {
+      Batch part(g, count);
+      BatchView<float> v = part.view;
+      v.component = {};
+      for (Component c : group) v.component[int(c)] = part.view[c];
+      g.generate(11, 500, count, v);
+      covered += group.size();
+      for (Component c : group)
+        for (std::int64_t s = 0; s < g.samples(); s += 3)
+          for (std::int64_t r = 0; r < count; ++r)
+            ASSERT_EQ(part.at(c, s, r), whole.at(c, s, r)) << component_name(c) << " " << s << " " << r;
+    }
+    EXPECT_EQ(covered, g.components().size());
+  }
+  // Half a group (w without q, made in the same pass) is refused, naming both.
+  const DrydenEnsemble g(all_six());
+  Batch b(g, 16);
+  BatchView<float> v = b.view;
+  v.component[int(Component::q)] = nullptr;
+  try {
+    g.generate(1, 0, 16, v);
+    ADD_FAILURE() << "w without q must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no buffer for q, made in one pass with w"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DrydenEnsemble, ArchesAgreeWithinFp32Rounding) {
   auto cfg = all_six();
   std::vector<Batch> out;

@@ -105,16 +105,32 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
           std::string(">= count rounded up to ").append(std::to_string(lanes_)).append(" and a multiple of it"));
   require(out.n_samples >= n_samples_, "generate.n_samples", static_cast<double>(out.n_samples),
           std::string(">= ").append(std::to_string(n_samples_)));
-  for (Component c : model_.components)
-    if (out[c] == nullptr)
+  // A channel is run when it has a buffer for all of its outputs, skipped when it has none.
+  std::vector<char> run(channels_.size());
+  bool any = false;
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    const DrydenChannelPlan& ch = channels_[c];
+    const bool main = ch.store_main && out[ch.main], rate = ch.has_rate && out[ch.rate];
+    if ((ch.store_main && !main && rate) || (ch.has_rate && !rate && main))
       throw Error(Errc::invalid_input, "generate.out",
-                  std::string("no buffer for requested component ").append(component_name(c)));
+                  std::string("no buffer for ")
+                      .append(component_name(main ? ch.rate : ch.main))
+                      .append(", made in one pass with ")
+                      .append(component_name(main ? ch.main : ch.rate)));
+    run[c] = main || rate;
+    any |= run[c];
+  }
+  if (!any)
+    throw Error(Errc::invalid_input, "generate.out",
+                "no buffer for any requested component (" + std::to_string(model_.components.size()) +
+                    " requested)");
   // Blocks of 4 vectors (the kernel's groups in flight) are the unit of work per thread.
   const std::int64_t block = 4 * static_cast<std::int64_t>(lanes_);
   const std::int64_t blocks = (padded + block - 1) / block;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t b = 0; b < blocks; ++b) {
     for (std::size_t c = 0; c < channels_.size(); ++c) {
+      if (!run[c]) continue;
       const DrydenChannelPlan& ch = channels_[c];
       kernels::DrydenChannelArgs a = dryden_channel_args(ch, coeffs_[c], n_samples_, out.ld, seed,
                                                          first, b * block,
@@ -124,6 +140,17 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
       kernels::dryden_channel_cpu(arch_, a);
     }
   }
+}
+
+std::vector<std::vector<Component>> DrydenEnsemble::component_groups() const {
+  std::vector<std::vector<Component>> g;
+  for (const DrydenChannelPlan& ch : channels_) {
+    std::vector<Component> group;
+    if (ch.store_main) group.push_back(ch.main);
+    if (ch.has_rate) group.push_back(ch.rate);
+    if (!group.empty()) g.push_back(std::move(group));
+  }
+  return g;
 }
 
 std::vector<Attribute> DrydenEnsemble::attributes() const {

@@ -196,6 +196,8 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   // never written (their pages are never touched) and write_block gets them with unspecified
   // values.
   const bool into_block = sink.reads_block();
+  const std::vector<std::vector<Component>> groups = generator.component_groups(),
+                                            all_groups = {generator.components()};
   EnsembleBuffer buffers[2] = {EnsembleBuffer(generator, block), EnsembleBuffer(generator, block)};
   std::vector<EnsembleBuffer> granule_buffers;
   if (!into_block)
@@ -350,15 +352,33 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
           } else {
             sub = granule_buffers[static_cast<std::size_t>(omp_get_thread_num())].view();
           }
-          const double t0 = thread_cpu_s();
-          generator.generate(options.seed, first + static_cast<std::uint64_t>(r0), g, sub);
-          const double t1 = thread_cpu_s();
-          for (std::size_t c = 0; c < C; ++c) {
-            const Component comp = stats.moments[c].component;
-            const std::size_t at = idx * per_slot + c * static_cast<std::size_t>(block);
-            moments_and_rows(sink, row, view.n_realizations, comp, sub[comp], sub.ld,
-                             into_block ? view.ld - r0 : g, view.n_samples, r0, r1,
-                             s1.data() + at, s2.data() + at, sums_from_sink[c]);
+          // The block path generates all components at once; the granule path one component
+          // group at a time, each read back (moments, rows, the sink's prepare_components) while
+          // it is in cache: a granule of every component (16 x 12,500 x 6 floats, 4.8 MB) is
+          // more than L2 holds, one component (0.8 MB) is not.
+          const std::uint64_t first_r = first + static_cast<std::uint64_t>(r0);
+          for (const std::vector<Component>& group : into_block ? all_groups : groups) {
+            BatchView<float> part = sub;
+            if (!into_block) {
+              part.component = {};
+              for (Component comp : group) part.component[int(comp)] = sub[comp];
+            }
+            const double t0 = thread_cpu_s();
+            generator.generate(options.seed, first_r, g, part);
+            const double t1 = thread_cpu_s();
+            for (std::size_t c = 0; c < C; ++c) {
+              const Component comp = stats.moments[c].component;
+              if (!part[comp]) continue;
+              const std::size_t at = idx * per_slot + c * static_cast<std::size_t>(block);
+              moments_and_rows(sink, row, view.n_realizations, comp, sub[comp], sub.ld,
+                               into_block ? view.ld - r0 : g, view.n_samples, r0, r1,
+                               s1.data() + at, s2.data() + at, sums_from_sink[c]);
+            }
+            const double t2 = thread_cpu_s();
+            if (!into_block) sink.prepare_components(row, view.n_realizations, r0, r1, sub, group);
+            kernel_s += t1 - t0;
+            moments_s += t2 - t1;
+            prepare_s += thread_cpu_s() - t2;
           }
           const double t2 = thread_cpu_s();
           if (into_block)
@@ -371,8 +391,6 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
               sink.realization_sums(row, r0, r1, stats.moments[c].component, s1.data() + at + r0,
                                     s2.data() + at + r0);
             }
-          kernel_s += t1 - t0;
-          moments_s += t2 - t1;
           prepare_s += thread_cpu_s() - t2;
           if (--left[idx] == 0) {
             std::lock_guard lock(mutex);

@@ -323,6 +323,7 @@ struct EnsembleAnalysis::Slot {
   std::vector<float> loads;                            // response histories [output][sample][ld]
   std::int64_t ld = 0;                                 // realizations the slot holds
   std::int64_t prepared = 0;
+  std::vector<std::uint8_t> done;  // [channel][realization]: the record is computed (prepare_components)
 };
 
 EnsembleAnalysis::~EnsembleAnalysis() = default;
@@ -341,6 +342,7 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
   free->ld = rows;
   free->records.resize(stats_.size());
   for (auto& r : free->records) r.resize(std::size_t(rows));
+  free->done.assign(components_.size() * std::size_t(rows), 0);
   // The block's response histories, where prepare_granule copies them for the /loads sink; not
   // held at all otherwise (10^6-sample records: 8 MB per realization and output).
   if (loads_ && loads_sink_)
@@ -368,8 +370,9 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
-    stats_[ch].compute_records(granule[c], granule.n_samples, granule.ld, 0, m, row + begin,
-                               s.records[ch].data() + begin);
+    if (!s.done[ch * std::size_t(s.ld) + std::size_t(begin)])
+      stats_[ch].compute_records(granule[c], granule.n_samples, granule.ld, 0, m, row + begin,
+                                 s.records[ch].data() + begin);
     ++ch;
   }
   if (loads_) {
@@ -397,6 +400,24 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
   }
   std::lock_guard lock(slots_mutex_);
   s.prepared += m;
+}
+
+void EnsembleAnalysis::prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                                          std::int64_t end, const BatchView<float>& granule,
+                                          const std::vector<Component>& group) {
+  const std::int64_t m = end - begin;
+  if (begin < 0 || end > rows || m <= 0)
+    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
+  Slot& s = slot_for(row, rows, granule.n_samples);
+  for (std::size_t ch = 0; ch < components_.size(); ++ch) {
+    const Component c = components_[ch];
+    if (std::find(group.begin(), group.end(), c) == group.end()) continue;
+    if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
+    stats_[ch].compute_records(granule[c], granule.n_samples, granule.ld, 0, m, row + begin,
+                               s.records[ch].data() + begin);
+    std::fill_n(s.done.begin() + std::ptrdiff_t(ch * std::size_t(s.ld) + std::size_t(begin)), m,
+                std::uint8_t{1});
+  }
 }
 
 bool EnsembleAnalysis::provides_realization_sums(Component c) const {

@@ -746,6 +746,11 @@ class TeeSink final : public BlockSink {
       file_.prepare_granule(row, std::min(rows, stored_ - row), begin, kept_end, granule);
     if (also_) also_->prepare_granule(row, rows, begin, end, granule);
   }
+  void prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                          std::int64_t end, const BatchView<float>& granule,
+                          const std::vector<Component>& group) override {
+    if (also_) also_->prepare_components(row, rows, begin, end, granule, group);
+  }
   bool provides_realization_sums(Component c) const override {
     return also_ && also_->provides_realization_sums(c);
   }

@@ -43,6 +43,12 @@ std::vector<Component> SosEnsemble::components() const {
   return out;
 }
 
+std::vector<std::vector<Component>> SosEnsemble::component_groups() const {
+  std::vector<std::vector<Component>> g;
+  for (const auto& p : plans_) g.push_back({p.component()});
+  return g;
+}
+
 int SosEnsemble::lane_multiple() const { return plans_.front().lane_multiple(); }
 std::string SosEnsemble::method() const {
   return "sos-" + std::string(sos_kernel_name(plans_.front().kernel()));

@@ -53,6 +53,8 @@ class DrydenEnsemble : public EnsembleGenerator {
   explicit DrydenEnsemble(const DrydenEnsembleConfig& config);
 
   std::vector<Component> components() const override { return model_.components; }
+  /// One per channel: its main output (where stored) and its rate (q on w, r on v).
+  std::vector<std::vector<Component>> component_groups() const override;
   std::int64_t samples() const override { return n_samples_; }
   double dx_ft() const override { return dx_ft_; }
   int lane_multiple() const override { return lanes_; }

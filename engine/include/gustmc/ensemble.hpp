@@ -112,6 +112,17 @@ class BlockSink {
                                std::int64_t end, const BatchView<float>& granule) {
     (void)row, (void)rows, (void)begin, (void)end, (void)granule;
   }
+  /// In the granule path run_ensemble generates a granule one component group at a time
+  /// (EnsembleGenerator::component_groups) and calls this after each group with its components,
+  /// which are then final in `granule` (the others may not be yet) and still in cache; then
+  /// prepare_granule once, with every component final. A sink that does a component's work here
+  /// does not do it again in prepare_granule of the same realizations. Same threads and
+  /// concurrency as prepare_granule.
+  virtual void prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                                  std::int64_t end, const BatchView<float>& granule,
+                                  const std::vector<Component>& group) {
+    (void)row, (void)rows, (void)begin, (void)end, (void)granule, (void)group;
+  }
   /// Whether the sink computes, in prepare_rows / prepare_granule, each realization's sums of x
   /// and x^2 of component c over all its samples (double, in sample order: the bits of
   /// run_ensemble's own moments pass), so that run_ensemble can take them from realization_sums

@@ -136,6 +136,11 @@ class EnsembleAnalysis final : public BlockSink {
   /// statistics pass 2-3x cheaper than the block's.
   void prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
                        const BatchView<float>& granule) override;
+  /// The gust statistics of the group's components, computed here while they are in cache;
+  /// prepare_granule of the same realizations then does only the rest (the loads response).
+  void prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                          std::int64_t end, const BatchView<float>& granule,
+                          const std::vector<Component>& group) override;
   /// Never reads the block once its realizations were prepared (prepare_rows or prepare_granule).
   bool reads_block() const override { return false; }
   /// The gust components' records hold sum x and sum x^2 over every sample (no skip).

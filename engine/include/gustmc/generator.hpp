@@ -44,8 +44,15 @@ class EnsembleGenerator {
   virtual int lane_multiple() const = 0;       ///< ld and count padding granularity
   virtual std::string method() const = 0;      ///< "sos-rotation", "dryden-exact", ...
   virtual std::string backend() const = 0;     ///< "cpu-avx512", "cuda", ...
+  /// `out` needs a buffer for every component of components(), except that a call may leave out
+  /// whole groups of component_groups() (nullptr): those are then not computed, and the others
+  /// are the same bits.
   virtual void generate(std::uint64_t seed, std::uint64_t first_realization, std::int64_t count,
                         const BatchView<float>& out) const = 0;
+  /// The components that one pass of the kernel makes together (a Dryden channel: w with q, v
+  /// with r; an SoS component alone), in the order generate() makes them. A caller that generates
+  /// one group at a time reads each group back while it is still in cache (the in-situ analysis).
+  virtual std::vector<std::vector<Component>> component_groups() const { return {components()}; }
   /// Everything needed to reproduce the data (method parameters, tolerances, segmentation, ...).
   virtual std::vector<Attribute> attributes() const = 0;
 };

@@ -34,6 +34,7 @@ class SosEnsemble : public EnsembleGenerator {
   }
 
   std::vector<Component> components() const override;
+  std::vector<std::vector<Component>> component_groups() const override;  ///< one per component
   std::int64_t samples() const override { return config_.n_samples; }
   double dx_ft() const override { return config_.dx_ft; }
   int lane_multiple() const override;
