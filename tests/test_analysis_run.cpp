@@ -15,6 +15,9 @@
 #include "gustmc/ensemble.hpp"
 #include "gustmc/ensemble_config.hpp"
 #include "gustmc/error.hpp"
+#include "gustmc/ensemble_analysis.hpp"
+#include "gustmc/state_space.hpp"
+#include "gustmc/dryden_ensemble.hpp"
 #include "gustmc/loads_model.hpp"
 #include "gustmc/run_config.hpp"
 
@@ -100,6 +103,46 @@ TEST(AnalysisRun, DrydenChannelByChannelEqualsAnalyzeOfTheStoredFile) {
   ASSERT_EQ(r.analysis->channels.size(), 5u);  // u, w, q, delta_nz, q (the pitch rate)
   const FileAnalysis fa = analyze_ensemble_file(dir / "d.h5", {}, 24);
   expect_same(*r.analysis, fa.results);
+}
+
+// q and r have no closed-form autocorrelation; the analysis' target is the cosine transform of
+// the sampled spectrum (ChannelModel::autocorrelation). dryden-exact with the MIL-F-8785C rate
+// filters samples the continuous process exactly, so its discrete system's C Phi^l P C' is the
+// sampled process' R at every lag: the target must equal it (to the quadrature's 1e-5 of
+// sigma^2), and a target for L 20 % off must not.
+TEST(AnalysisRun, RateAutocorrelationTargetIsTheSampledProcess) {
+  auto models_for = [](double scale_w) {
+    RunConfig c = small("unused.h5", {"generator.method=dryden-exact", "turbulence.model=dryden",
+                                       "run.components=v,w,q,r", "generator.rate_method=filter",
+                                       "loads.model=none"});
+    c.parameters.L_w_ft *= scale_w;
+    c.parameters.L_v_ft *= scale_w;
+    auto gen = make_generator(c);
+    auto models = channel_models(c, gen->attributes(), std::nullopt);
+    return std::make_pair(std::move(models), std::move(gen));
+  };
+  const auto [models, gen] = models_for(1.0);
+  const auto [wrong, wrong_gen] = models_for(1.2);
+  const auto& dryden = dynamic_cast<const DrydenEnsemble&>(*gen);
+  const double dx = gen->dx_ft();
+  int checked = 0;
+  for (const DrydenChannelPlan& ch : dryden.channels()) {
+    if (!ch.has_rate) continue;
+    const std::size_t i = ch.rate == Component::q ? 2 : 3;
+    ASSERT_EQ(models[i].name, component_name(ch.rate));
+    ASSERT_TRUE(models[i].autocorrelation);
+    const double r0 = output_autocovariance(ch.system, 1, 0);
+    double worst_wrong = 0;
+    for (long l : {0L, 1L, 2L, 5L, 20L, 100L, 256L, 1000L}) {
+      const double exact = output_autocovariance(ch.system, 1, l);
+      EXPECT_NEAR(models[i].autocorrelation(double(l) * dx), exact, 1e-5 * r0)
+          << component_name(ch.rate) << " lag " << l;
+      worst_wrong = std::max(worst_wrong, std::abs(wrong[i].autocorrelation(double(l) * dx) - exact));
+    }
+    EXPECT_GT(worst_wrong, 1e-2 * r0) << component_name(ch.rate);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
 }
 
 // The statistics of a block prepared granule by granule from contiguous copies (as run_ensemble's

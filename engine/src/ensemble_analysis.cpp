@@ -112,6 +112,59 @@ double sos_abs_derivative(double A, const std::vector<double>& omega) {
   return 2.0 / kPi * (sum + 1.0 / T) * sd;
 }
 
+/// A one-sided spectrum Phi on [0, band] tabulated at N + 1 nodes (N even), with the spectrum
+/// (linear between nodes) and the autocorrelation R(xi) = int_0^band Phi(Omega) cos(Omega xi)
+/// dOmega by Simpson's rule on the nodes: the sampled sequence's R at lag l is R(l Dx) when band
+/// is the Nyquist frequency pi/Dx and Phi the folded spectrum (or an SoS's band-limited one).
+struct TabulatedSpectrum {
+  std::shared_ptr<const std::vector<double>> table;
+  double h = 0;
+  int N = 0;
+  TabulatedSpectrum(const std::function<double(double)>& phi, double band, int n) : h(band / n), N(n) {
+    auto t = std::make_shared<std::vector<double>>(std::size_t(n) + 1);
+    for (int k = 0; k <= n; ++k) (*t)[std::size_t(k)] = phi(h * k);
+    table = std::move(t);
+  }
+  double psd(double w) const {
+    const std::vector<double>& t = *table;
+    const double u = std::clamp(w / h, 0.0, double(N));
+    const int k = std::min(int(u), N - 1);
+    return t[std::size_t(k)] + (u - k) * (t[std::size_t(k + 1)] - t[std::size_t(k)]);
+  }
+  double autocorrelation(double xi) const {
+    // cos(k h xi) by the Chebyshev recurrence c_{k+1} = 2 cos(h xi) c_k - c_{k-1} (re-seeded
+    // every 1024 steps against drift): one multiply-add per node instead of a cos.
+    const std::vector<double>& t = *table;
+    const double c1 = std::cos(h * xi);
+    double sum = 0, c_prev = 0, c = 1;
+    for (int k = 0; k <= N; ++k) {
+      if (k % 1024 == 0) {
+        c = std::cos(h * k * xi);
+        c_prev = std::cos(h * (k - 1) * xi);
+      }
+      const double wgt = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+      sum += wgt * t[std::size_t(k)] * c;
+      const double next = 2.0 * c1 * c - c_prev;
+      c_prev = c;
+      c = next;
+    }
+    return sum * h / 3.0;
+  }
+};
+
+/// The spectrum of the sampled continuous process, folded about the Nyquist frequency:
+/// Phi_s(Omega) = sum_k Phi(|Omega + 2 pi k / Dx|), k = -M ... M, the two tails beyond |k| = M by
+/// the integral of Phi (their mean level).
+std::function<double(double)> folded_psd(const ComponentSpectrum& s, double dx, int M) {
+  const double fold = 2.0 * kPi / dx;
+  const double tail = 2.0 * (s.variance() - s.cumulative(fold * (M + 0.5))) / fold;
+  return [s, fold, tail, M](double w) {
+    double p = s.psd(w);
+    for (int k = 1; k <= M; ++k) p += s.psd(k * fold + w) + s.psd(k * fold - w);
+    return p + tail;
+  };
+}
+
 }  // namespace
 
 double ChannelModel::n0_rice_per_ft() const {
@@ -173,14 +226,15 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
     if (is_sos(method)) {
       m.psd = [s, band](double w) { return w <= band ? s.psd(w) : 0.0; };
     } else {
-      constexpr int M = 256;
-      const double fold = 2.0 * kPi / dx;
-      const double tail = 2.0 * (s.variance() - s.cumulative(fold * (M + 0.5))) / fold;
-      m.psd = [s, fold, tail](double w) {
-        double p = s.psd(w);
-        for (int k = 1; k <= M; ++k) p += s.psd(k * fold + w) + s.psd(k * fold - w);
-        return p + tail;
-      };
+      m.psd = folded_psd(s, dx, 256);
+    }
+    if (!closed_r && !m.autocorrelation) {
+      // q and r (MIL-F-8785C's rate spectra) have no closed-form R: the cosine transform of the
+      // sampled spectrum by Simpson's rule, 2^13 intervals on [0, band] (>= 16 nodes per period of
+      // cos(l Omega Dx) to lag 1024, a Welch segment); a filter method's fold to |k| = 32 there
+      // (the rest by the tails' mean level: < 1e-4 of Phi_s at the Nyquist frequency).
+      const TabulatedSpectrum t(is_sos(method) ? m.psd : folded_psd(s, dx, 32), band, 1 << 13);
+      m.autocorrelation = [t](double xi) { return t.autocorrelation(xi); };
     }
     m.m0_band = integrate_band([&](double w) { return s.psd(w); }, band);
     m.m2_band = integrate_band([&](double w) { return w * w * s.psd(w); }, band);
@@ -255,33 +309,9 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
       };
       // Tabulated once on [0, pi/Dx] and integrated by Simpson's rule (2^15 intervals: >= 200
       // points per period of cos(l Omega Dx) up to the longest lag, l = 256).
-      constexpr int N = 1 << 15;
-      auto table = std::make_shared<std::vector<double>>(N + 1);
-      const double h = nyquist / N;
-      for (int k = 0; k <= N; ++k) (*table)[std::size_t(k)] = sampled(h * k);
-      m.psd = [table, h](double w) {
-        const double u = std::clamp(w / h, 0.0, double(N));
-        const int k = std::min(int(u), N - 1);
-        return (*table)[std::size_t(k)] + (u - k) * ((*table)[std::size_t(k + 1)] - (*table)[std::size_t(k)]);
-      };
-      m.autocorrelation = [table, h](double xi) {
-        // cos(k h xi) by the Chebyshev recurrence c_{k+1} = 2 cos(h xi) c_k - c_{k-1} (re-seeded
-        // every 1024 steps against drift): one multiply-add per node instead of a cos.
-        const double c1 = std::cos(h * xi);
-        double sum = 0, c_prev = 0, c = 1;
-        for (int k = 0; k <= N; ++k) {
-          if (k % 1024 == 0) {
-            c = std::cos(h * k * xi);
-            c_prev = std::cos(h * (k - 1) * xi);
-          }
-          const double wgt = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-          sum += wgt * (*table)[std::size_t(k)] * c;
-          const double next = 2.0 * c1 * c - c_prev;
-          c_prev = c;
-          c = next;
-        }
-        return sum * h / 3.0;
-      };
+      const TabulatedSpectrum t(sampled, nyquist, 1 << 15);
+      m.psd = [t](double w) { return t.psd(w); };
+      m.autocorrelation = [t](double xi) { return t.autocorrelation(xi); };
       m.sigma_expected = std::sqrt(m.autocorrelation(0.0));
       m.rho1 = m.autocorrelation(dx) / m.autocorrelation(0.0);
       out.push_back(std::move(m));
