@@ -445,6 +445,54 @@ TEST(RunEnsemble, SosPlanIsBitIdenticalAcrossThreadsBlocksAndSubRanges) {
     for (std::int64_t r = 0; r < 30; ++r)
       for (std::int64_t n = 0; n < 300; ++n) ASSERT_EQ(c.at(k, r, n), a.at(k, 40 + r, n));
 }
+
+// generate_pieces (the streamed in-situ path): every kernel but beal-small-angle, in pieces of
+// 256 and 768 samples of a record that is not a multiple of them, with 199 terms (two chunks of
+// 128, the second accumulated), randomized and fixed frequencies: generate()'s bits.
+TEST(SosEnsemble, PiecesGiveTheBitsOfTheWholeRecord) {
+  TurbulenceInput in;
+  in.probability = 1e-3;
+  for (std::string kernel : {"reinsch", "rotation", "exact-simd", "exact-libm", "chebyshev-fp64"})
+    for (std::string mode : {"randomized", "fixed"}) {
+      SCOPED_TRACE(kernel + " " + mode);
+      SosEnsembleConfig cfg;
+      cfg.turbulence = turbulence_parameters(in);
+      cfg.components = {Component::u, Component::w};
+      cfg.dx_ft = 4.0;
+      cfg.n_samples = 1800;
+      cfg.kernel = kernel;
+      cfg.frequency_mode = mode;
+      cfg.segmentation.fraction = 1.0 / 200.0;
+      const SosEnsemble g(cfg);
+      ASSERT_TRUE(g.generates_pieces());
+      const std::int64_t count = 20;
+      EnsembleBuffer whole(g, count);
+      g.generate(9, 64, count, whole.view());
+      for (std::int64_t piece : {256, 768}) {
+        EnsembleBuffer buf(g, count);
+        BatchView<float> v = buf.view();
+        v.n_samples = piece;
+        std::int64_t next = 0;
+        std::vector<Component> seen;
+        g.generate_pieces(9, 64, count, v, piece, [&](const std::vector<Component>& group, std::int64_t n0, std::int64_t n) {
+          ASSERT_EQ(group.size(), 1u);
+          if (n0 == 0) seen.push_back(group[0]), next = 0;
+          ASSERT_EQ(n0, next);
+          next = n0 + n;
+          for (std::int64_t k = 0; k < n; ++k)
+            for (std::int64_t r = 0; r < count; ++r)
+              ASSERT_EQ(v[group[0]][k * v.ld + r], whole.view()[group[0]][(n0 + k) * v.ld + r])
+                  << "piece " << piece << " sample " << n0 + k << " realization " << r;
+        });
+        EXPECT_EQ(next, 1800);
+        EXPECT_EQ(seen, cfg.components);
+      }
+    }
+  SosEnsembleConfig beal;
+  beal.turbulence = turbulence_parameters(in);
+  beal.kernel = "beal-small-angle";
+  EXPECT_FALSE(SosEnsemble(beal).generates_pieces());
+}
 #endif
 
 }  // namespace

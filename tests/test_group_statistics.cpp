@@ -144,6 +144,44 @@ TEST(GroupStatistics, SkippedLevelsOfSmoothRecordsCountTheSame) {
   }
 }
 
+// A record in pieces (GroupStatisticsArgs::prev: the streamed in-situ path): pieces of 256 k rows
+// and a ragged last piece give the one-call bits on every arch, with samples on a level at the
+// piece boundaries (the pair that spans two pieces is counted once).
+TEST(GroupStatistics, RecordInPiecesGivesTheSameBits) {
+  const std::int64_t ld = G, n = 5 * 512 + 77;
+  std::mt19937 rng(7);
+  std::normal_distribution<float> normal(0.0f, 1.5f);
+  const std::vector<float> levels = {0.0f, 0.5f, 1.0f, 3.0f};
+  std::vector<float> x(std::size_t(n * ld));
+  for (float& v : x) v = normal(rng);
+  for (std::int64_t k : {511, 512, 1024, 1535, 1536})
+    for (int g = 0; g < G; ++g) x[std::size_t(k * ld + g)] = (g % 2 ? -1.0f : 1.0f) * levels[std::size_t(g % 4)];
+  const Reference ref = reference(x, n, ld, levels, 0);
+  for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
+    if (!cpu_arch_available(arch)) continue;
+    for (std::int64_t piece : {256, 512, 1536}) {
+      SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " piece " << piece);
+      Reference r;
+      r.up.assign(levels.size() * G, -1);
+      r.down.assign(levels.size() * G, -1);
+      GroupStatisticsArgs a;
+      a.ld = ld;
+      a.levels = levels.data();
+      a.n_levels = int(levels.size());
+      a.s1 = r.s1, a.s2 = r.s2, a.s3 = r.s3, a.s4 = r.s4, a.max = r.max, a.min = r.min;
+      a.up = r.up.data();
+      a.down = r.down.data();
+      for (std::int64_t k0 = 0; k0 < n; k0 += piece) {
+        a.base = x.data() + k0 * ld;
+        a.n = std::min(piece, n - k0);
+        a.prev = k0 ? x.data() + (k0 - 1) * ld : nullptr;
+        group_statistics(arch, a);
+      }
+      expect_equal(r, ref);
+    }
+  }
+}
+
 // A test that can fail: the crossings at 0 of a record that alternates sign every sample are n - 1
 // transitions, half up and half down; a kernel that compared with > instead of >= or dropped the
 // last pair of a tile would miss some.

@@ -38,6 +38,84 @@ void ComponentStatistics::check_length(std::int64_t n_samples) const {
     throw Error(Errc::invalid_input, "analysis", "blocks of different record lengths");
 }
 
+// The comparisons of LevelCrossingCounter (float data against double levels), done in float:
+// with yc the smallest float >= y they are exactly equivalent (see group_statistics.hpp). Counts
+// per record fit in 32 bits (records of at most 10^9 samples).
+std::vector<float> ComponentStatistics::float_levels() const {
+  const std::vector<double>& levels = crossings_.levels();
+  std::vector<float> yc(levels.size());
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    float f = static_cast<float>(levels[i]);
+    if (double(f) < levels[i]) f = std::nextafter(f, INFINITY);
+    yc[i] = f;
+  }
+  return yc;
+}
+
+bool ComponentStatistics::streamable(std::int64_t n_samples, std::int64_t first_index,
+                                     std::int64_t count) const {
+  if (opt_.skip_samples != 0) return false;
+  const bool psd = opt_.welch_segment && n_samples >= std::int64_t(opt_.welch_segment) &&
+                   (opt_.psd_realizations == 0 || first_index < opt_.psd_realizations);
+  const bool acov = opt_.max_lag && (opt_.acov_realizations == 0 || first_index < opt_.acov_realizations);
+  return count > 0 && !psd && !acov;
+}
+
+void ComponentStatistics::compute_record_piece(const float* data, std::int64_t n_piece,
+                                               std::int64_t ld, std::int64_t begin, std::int64_t end,
+                                               std::int64_t n0, const float* prev,
+                                               RecordStatistics* out) const {
+  if (n_piece < 1 || n0 % 256 != 0 || (n0 > 0) != (prev != nullptr) || begin % kGroup != 0)
+    throw Error(Errc::invalid_input, "analysis", "internal: a record piece off the 256-sample grid");
+  const std::vector<float> yc = float_levels();
+  const std::size_t L = yc.size();
+  std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
+  const kernels::CpuArch arch = kernels::default_cpu_arch();
+  for (std::int64_t r0 = begin; r0 < end; r0 += kGroup) {
+    const std::int64_t m = std::min(kGroup, end - r0);
+    double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
+    float mx[kGroup] = {}, mn[kGroup] = {};
+    if (prev)
+      for (std::int64_t g = 0; g < m; ++g) {
+        const RecordStatistics& o = out[r0 + g - begin];
+        s1[g] = o.s1, s2[g] = o.s2, s3[g] = o.s3, s4[g] = o.s4;
+        mx[g] = float(o.max), mn[g] = float(o.min);
+        for (std::size_t i = 0; i < L; ++i) {
+          up[i * kGroup + std::size_t(g)] = std::int32_t(o.up[i]);
+          down[i * kGroup + std::size_t(g)] = std::int32_t(o.down[i]);
+        }
+      }
+    kernels::GroupStatisticsArgs a;
+    a.base = data + r0;
+    a.n = n_piece;
+    a.ld = ld;
+    a.levels = yc.data();
+    a.n_levels = int(L);
+    a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4;
+    a.max = mx, a.min = mn;
+    a.up = up.data();
+    a.down = down.data();
+    a.prev = prev ? prev + r0 : nullptr;
+    kernels::group_statistics(arch, a);
+    for (std::int64_t g = 0; g < m; ++g) {
+      RecordStatistics& o = out[r0 + g - begin];
+      o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
+      o.max = mx[g], o.min = mn[g];
+      o.up.resize(L);
+      o.down.resize(L);
+      for (std::size_t i = 0; i < L; ++i) {
+        o.up[i] = up[i * kGroup + std::size_t(g)];
+        o.down[i] = down[i * kGroup + std::size_t(g)];
+      }
+      if (!prev) {
+        o.bins.clear();
+        o.segments = 0;
+        o.acov.clear();
+      }
+    }
+  }
+}
+
 void ComponentStatistics::compute_records(const float* data, std::int64_t n_samples, std::int64_t ld,
                                           std::int64_t begin, std::int64_t end,
                                           std::int64_t first_index, RecordStatistics* out) const {
@@ -52,15 +130,7 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
   std::vector<double> acc(static_cast<std::size_t>(lags * kGroup));
   std::vector<double> bin_buf(bins * std::size_t(kGroup));
   std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
-  // The comparisons of LevelCrossingCounter (float data against double levels), done in float:
-  // with yc the smallest float >= y they are exactly equivalent (see group_statistics.hpp).
-  // Counts per record fit in 32 bits (records of at most 10^9 samples).
-  std::vector<float> yc(L);
-  for (std::size_t i = 0; i < L; ++i) {
-    float f = static_cast<float>(levels[i]);
-    if (double(f) < levels[i]) f = std::nextafter(f, INFINITY);
-    yc[i] = f;
-  }
+  const std::vector<float> yc = float_levels();
   // Every accumulator is per realization and runs over the samples in order, in loops over the
   // realizations of a group (contiguous in the SoA layout, so they vectorize): each realization's
   // numbers are the same whatever group, block or thread it is in. The loops run over whole groups

@@ -80,6 +80,12 @@ void moments_and_rows(BlockSink& sink, std::int64_t row, std::int64_t block_rows
 
 }  // namespace
 
+void EnsembleGenerator::generate_pieces(std::uint64_t, std::uint64_t, std::int64_t,
+                                        const BatchView<float>&, std::int64_t, const PieceDone&) const {
+  throw Error(Errc::invalid_input, "generator.method",
+              method() + " does not generate records in pieces (generates_pieces() is false)");
+}
+
 void copy_realizations_to_rows(const float* src, std::int64_t ld, std::int64_t n_samples,
                                std::int64_t r0, std::int64_t rows, float* const* dst) {
   kernels::realization_rows(kernels::default_cpu_arch(), src, ld, n_samples, r0, rows, dst);

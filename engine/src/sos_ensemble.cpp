@@ -49,6 +49,27 @@ std::vector<std::vector<Component>> SosEnsemble::component_groups() const {
   return g;
 }
 
+bool SosEnsemble::generates_pieces() const {
+  for (const auto& p : plans_)
+    if (!p.generates_pieces()) return false;
+  return true;
+}
+
+void SosEnsemble::generate_pieces(std::uint64_t seed, std::uint64_t first_realization,
+                                  std::int64_t count, const BatchView<float>& out, std::int64_t piece,
+                                  const PieceDone& done) const {
+  if (out.n_samples < std::min(piece, config_.n_samples))
+    throw Error(Errc::invalid_input, "n_samples",
+                std::to_string(out.n_samples) + " rows cannot hold a piece of " + std::to_string(piece));
+  for (const auto& p : plans_) {
+    float* dst = out[p.component()];
+    if (!dst) continue;
+    const std::vector<Component> group = {p.component()};
+    p.execute_pieces(seed, first_realization, count, dst, out.ld, piece,
+                     [&](std::int64_t n0, std::int64_t n) { done(group, n0, n); });
+  }
+}
+
 int SosEnsemble::lane_multiple() const { return plans_.front().lane_multiple(); }
 std::string SosEnsemble::method() const {
   return "sos-" + std::string(sos_kernel_name(plans_.front().kernel()));

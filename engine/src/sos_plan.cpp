@@ -1,6 +1,8 @@
 // SosPlan: validation, the phase/frequency tables, and the OpenMP loop over blocks of realizations.
 #include "gustmc/sos_plan.hpp"
 
+#include <functional>
+
 #include <omp.h>
 
 #include <cmath>
@@ -273,57 +275,120 @@ std::uint64_t SosPlan::dphase_word(std::uint64_t seed, std::uint64_t r, int k) c
   return dphase_of(omega_rad_per_ft(seed, r, k), opt_.dx_ft);
 }
 
+void SosPlan::fill_phases(std::uint64_t seed, std::uint64_t r0, int k0, int kc, std::uint64_t* phase0,
+                          std::uint64_t* dphase) const {
+  const int W = lanes_;
+  const bool randomized = opt_.frequency_mode == FrequencyMode::randomized;
+  for (int j = 0; j < kc; ++j)
+    for (int l = 0; l < W; ++l) {
+      const std::uint64_t r = r0 + static_cast<std::uint64_t>(l);
+      phase0[j * W + l] = phase_word(seed, component(), r, k0 + j);
+      dphase[j * W + l] = randomized ? dphase_word(seed, r, k0 + j)
+                                     : dphase_fixed_[static_cast<std::size_t>(k0 + j)];
+    }
+}
+
+kernels::SosArgs SosPlan::chunk_args(int k0, int chunk, const std::uint64_t* phase0,
+                                     const std::uint64_t* dphase, std::int64_t n_samples) const {
+  kernels::SosArgs a;
+  a.kernel = kernel_id(opt_.kernel);
+  a.double_state = precision_ == SosPrecision::float64;
+  a.lanes = lanes_;
+  a.terms = std::min(kernels::sos_chunk_terms, terms() - k0);
+  a.terms_low = terms_low_per_chunk_[static_cast<std::size_t>(chunk)];
+  a.terms_plain = terms_plain_per_chunk_[static_cast<std::size_t>(chunk)];
+  a.phase0 = phase0;
+  a.dphase = dphase;
+  a.n_samples = n_samples;
+  a.anchor_interval = anchor_ == 0 ? kernels::sos_tile : anchor_;
+  a.amplitude = seg_.amplitude;
+  a.tolerance_rad = opt_.tolerance_rad;
+  a.accumulate = k0 > 0;
+  return a;
+}
+
+void SosPlan::check_ld(std::int64_t count, std::int64_t ld) const {
+  const std::int64_t blocks = (count + lanes_ - 1) / lanes_;
+  if (ld < blocks * lanes_ || ld % lanes_ != 0)
+    throw Error(Errc::invalid_input, "ld",
+                std::to_string(ld) + " is outside multiples of " + std::to_string(lanes_) +
+                    " that are >= the padded count " + std::to_string(blocks * lanes_));
+}
+
+void SosPlan::run_kernel(const kernels::SosArgs& a) const {
+  if (opt_.scalar_reference)
+    kernels::sos_run_scalar(a);
+  else
+    kernels::sos_run(arch_, a);
+}
+
 template <class Out>
 void SosPlan::run(std::uint64_t seed, std::uint64_t first, std::int64_t count, Out* out,
                   std::int64_t ld) const {
   if (count <= 0) return;
+  check_ld(count, ld);
   const int W = lanes_;
   const std::int64_t blocks = (count + W - 1) / W;
-  if (ld < blocks * W || ld % W != 0)
-    throw Error(Errc::invalid_input, "ld",
-                std::to_string(ld) + " is outside multiples of " + std::to_string(W) +
-                    " that are >= the padded count " + std::to_string(blocks * W));
   const int K = terms();
-  const Component comp = component();
-  const bool randomized = opt_.frequency_mode == FrequencyMode::randomized;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t b = 0; b < blocks; ++b) {
     alignas(64) std::uint64_t phase0[kernels::sos_chunk_terms * kernels::sos_max_lanes];
     alignas(64) std::uint64_t dphase[kernels::sos_chunk_terms * kernels::sos_max_lanes];
     const std::uint64_t r0 = first + static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(W);
     for (int k0 = 0, chunk = 0; k0 < K; k0 += kernels::sos_chunk_terms, ++chunk) {
-      const int kc = std::min(kernels::sos_chunk_terms, K - k0);
-      for (int j = 0; j < kc; ++j)
-        for (int l = 0; l < W; ++l) {
-          const std::uint64_t r = r0 + static_cast<std::uint64_t>(l);
-          phase0[j * W + l] = phase_word(seed, comp, r, k0 + j);
-          dphase[j * W + l] = randomized ? dphase_word(seed, r, k0 + j)
-                                         : dphase_fixed_[static_cast<std::size_t>(k0 + j)];
-        }
-      kernels::SosArgs a;
-      a.kernel = kernel_id(opt_.kernel);
-      a.double_state = precision_ == SosPrecision::float64;
-      a.lanes = W;
-      a.terms = kc;
-      a.terms_low = terms_low_per_chunk_[static_cast<std::size_t>(chunk)];
-      a.terms_plain = terms_plain_per_chunk_[static_cast<std::size_t>(chunk)];
-      a.phase0 = phase0;
-      a.dphase = dphase;
-      a.n_samples = opt_.n_samples;
-      a.anchor_interval = anchor_ == 0 ? kernels::sos_tile : anchor_;
-      a.amplitude = seg_.amplitude;
-      a.tolerance_rad = opt_.tolerance_rad;
-      a.accumulate = k0 > 0;
+      fill_phases(seed, r0, k0, std::min(kernels::sos_chunk_terms, K - k0), phase0, dphase);
+      kernels::SosArgs a = chunk_args(k0, chunk, phase0, dphase, opt_.n_samples);
       if constexpr (sizeof(Out) == 4)
         a.out_f = out + b * W;
       else
         a.out_d = out + b * W;
       a.ld = ld;
-      if (opt_.scalar_reference)
-        kernels::sos_run_scalar(a);
-      else
-        kernels::sos_run(arch_, a);
+      run_kernel(a);
     }
+  }
+}
+
+bool SosPlan::generates_pieces() const noexcept { return opt_.kernel != SosKernel::beal_small_angle; }
+
+void SosPlan::execute_pieces(std::uint64_t seed, std::uint64_t first, std::int64_t count, float* out,
+                             std::int64_t ld, std::int64_t piece,
+                             const std::function<void(std::int64_t, std::int64_t)>& done) const {
+  if (!generates_pieces())
+    throw Error(Errc::invalid_input, "generator.kernel",
+                "beal-small-angle has no sample pieces (its refresh depends on the history)");
+  if (piece <= 0 || piece % kernels::sos_tile != 0)
+    throw Error(Errc::invalid_input, "piece", std::to_string(piece) + " is not a positive multiple of " +
+                                                  std::to_string(kernels::sos_tile) + " samples");
+  if (count <= 0) return;
+  check_ld(count, ld);
+  const int W = lanes_, K = terms();
+  const std::int64_t blocks = (count + W - 1) / W;
+  const int chunks = (K + kernels::sos_chunk_terms - 1) / kernels::sos_chunk_terms;
+  const std::size_t per_chunk = std::size_t(kernels::sos_chunk_terms) * std::size_t(W);
+  // Phases at sample 0 of every block and chunk, computed once; a piece starting at n0 starts
+  // them at P0 + n0 D (mod 2^64, exact), and n0 sits on the kernels' global anchor grid (a
+  // multiple of sos_tile >= M), so every anchor and tile falls where the whole record has it.
+  std::vector<std::uint64_t> p0(std::size_t(blocks) * std::size_t(chunks) * per_chunk),
+      dp(p0.size());
+  for (std::int64_t b = 0; b < blocks; ++b)
+    for (int k0 = 0, chunk = 0; k0 < K; k0 += kernels::sos_chunk_terms, ++chunk) {
+      const std::size_t at = (std::size_t(b) * std::size_t(chunks) + std::size_t(chunk)) * per_chunk;
+      fill_phases(seed, first + std::uint64_t(b) * std::uint64_t(W), k0,
+                  std::min(kernels::sos_chunk_terms, K - k0), p0.data() + at, dp.data() + at);
+    }
+  alignas(64) std::uint64_t phase0[kernels::sos_chunk_terms * kernels::sos_max_lanes];
+  for (std::int64_t n0 = 0; n0 < opt_.n_samples; n0 += piece) {
+    const std::int64_t n = std::min(piece, opt_.n_samples - n0);
+    for (std::int64_t b = 0; b < blocks; ++b)
+      for (int k0 = 0, chunk = 0; k0 < K; k0 += kernels::sos_chunk_terms, ++chunk) {
+        const std::size_t at = (std::size_t(b) * std::size_t(chunks) + std::size_t(chunk)) * per_chunk;
+        for (std::size_t i = 0; i < per_chunk; ++i) phase0[i] = p0[at + i] + std::uint64_t(n0) * dp[at + i];
+        kernels::SosArgs a = chunk_args(k0, chunk, phase0, dp.data() + at, n);
+        a.out_f = out + b * W;
+        a.ld = ld;
+        run_kernel(a);
+      }
+    done(n0, n);
   }
 }
 

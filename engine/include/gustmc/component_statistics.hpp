@@ -53,6 +53,18 @@ class ComponentStatistics {
                        std::int64_t begin, std::int64_t end, std::int64_t first_index,
                        RecordStatistics* out) const;
   void add_records(const RecordStatistics* records, std::int64_t count, std::int64_t n_samples);
+  /// Whether records [first_index, first_index + count) of n_samples samples can be computed in
+  /// pieces (compute_record_piece): none of them gets a Welch periodogram or an autocovariance,
+  /// and no samples are skipped.
+  bool streamable(std::int64_t n_samples, std::int64_t first_index, std::int64_t count) const;
+  /// Samples [n0, n0 + n_piece) of records [begin, end) (the lanes of `data`, as compute_records),
+  /// n0 a multiple of 256: n0 == 0 starts the records in out, a later piece adds to them, `prev`
+  /// being the previous piece's last sample row (same lanes). The moments, extremes and crossings
+  /// are compute_records' bits once every piece went in order (only for streamable() records:
+  /// their bins and acov stay empty).
+  void compute_record_piece(const float* data, std::int64_t n_piece, std::int64_t ld,
+                            std::int64_t begin, std::int64_t end, std::int64_t n0,
+                            const float* prev, RecordStatistics* out) const;
 
   const std::string& name() const noexcept { return name_; }
   const StatisticsOptions& options() const noexcept { return opt_; }
@@ -73,6 +85,7 @@ class ComponentStatistics {
 
  private:
   void check_length(std::int64_t n_samples) const;
+  std::vector<float> float_levels() const;
   std::string name_;
   StatisticsOptions opt_;
   double s1_ = 0, s2_ = 0, s3_ = 0, s4_ = 0;

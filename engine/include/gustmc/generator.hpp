@@ -8,6 +8,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -53,6 +54,16 @@ class EnsembleGenerator {
   /// with r; an SoS component alone), in the order generate() makes them. A caller that generates
   /// one group at a time reads each group back while it is still in cache (the in-situ analysis).
   virtual std::vector<std::vector<Component>> component_groups() const { return {components()}; }
+  /// Whether generate_pieces is available.
+  virtual bool generates_pieces() const { return false; }
+  /// generate() one component group at a time and, for each, in pieces of `piece` samples (a
+  /// positive multiple of 256): samples [n0, n0 + n) of the group's components into rows [0, n)
+  /// of their buffers in `out` (out.n_samples >= piece), then done(group, n0, n), before the next
+  /// piece overwrites them. The same bits as generate(); runs on the calling thread. The streamed
+  /// in-situ analysis of long records reads each piece while it is in cache.
+  using PieceDone = std::function<void(const std::vector<Component>& group, std::int64_t n0, std::int64_t n)>;
+  virtual void generate_pieces(std::uint64_t seed, std::uint64_t first_realization, std::int64_t count,
+                               const BatchView<float>& out, std::int64_t piece, const PieceDone& done) const;
   /// Everything needed to reproduce the data (method parameters, tolerances, segmentation, ...).
   virtual std::vector<Attribute> attributes() const = 0;
 };

@@ -35,6 +35,9 @@ class SosEnsemble : public EnsembleGenerator {
 
   std::vector<Component> components() const override;
   std::vector<std::vector<Component>> component_groups() const override;  ///< one per component
+  bool generates_pieces() const override;  ///< every kernel but beal-small-angle
+  void generate_pieces(std::uint64_t seed, std::uint64_t first_realization, std::int64_t count,
+                       const BatchView<float>& out, std::int64_t piece, const PieceDone& done) const override;
   std::int64_t samples() const override { return config_.n_samples; }
   double dx_ft() const override { return config_.dx_ft; }
   int lane_multiple() const override;

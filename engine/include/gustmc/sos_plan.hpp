@@ -11,6 +11,7 @@
 // selected by name (sos_kernel_names()).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,6 +19,7 @@
 
 #include "gustmc/equal_power_segmentation.hpp"
 #include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/kernels/sos_args.hpp"
 #include "gustmc/spectrum.hpp"
 
 namespace gustmc {
@@ -99,6 +101,17 @@ class SosPlan {
   void execute(std::uint64_t seed, std::uint64_t first, std::int64_t count, double* out,
                std::int64_t ld) const;
 
+  /// Whether execute_pieces is available: every kernel but beal-small-angle (whose refresh
+  /// depends on the history) re-derives its state from the exact phase on a global grid.
+  bool generates_pieces() const noexcept;
+  /// The same realizations as execute (same bits), in pieces of `piece` samples (a positive
+  /// multiple of kernels::sos_tile): samples [n0, n0 + n) into out rows [0, n), then done(n0, n),
+  /// before the next piece overwrites them (the in-situ statistics read each piece while it is
+  /// in cache). Runs on the calling thread.
+  void execute_pieces(std::uint64_t seed, std::uint64_t first, std::int64_t count, float* out,
+                      std::int64_t ld, std::int64_t piece,
+                      const std::function<void(std::int64_t n0, std::int64_t n)>& done) const;
+
   /// eps_{r,k} in turns * 2^64 (exactly -1/2 + u turns) and its value in rad.
   static std::uint64_t phase_word(std::uint64_t seed, Component c, std::uint64_t r, int k);
   double phase_rad(std::uint64_t seed, std::uint64_t r, int k) const;
@@ -110,6 +123,12 @@ class SosPlan {
   template <class Out>
   void run(std::uint64_t seed, std::uint64_t first, std::int64_t count, Out* out,
            std::int64_t ld) const;
+  void fill_phases(std::uint64_t seed, std::uint64_t r0, int k0, int kc, std::uint64_t* phase0,
+                   std::uint64_t* dphase) const;
+  kernels::SosArgs chunk_args(int k0, int chunk, const std::uint64_t* phase0,
+                              const std::uint64_t* dphase, std::int64_t n_samples) const;
+  void check_ld(std::int64_t count, std::int64_t ld) const;
+  void run_kernel(const kernels::SosArgs& a) const;
   void init(const ComponentSpectrum* spectrum);
   double base_error_bound(bool f32) const noexcept;
 

@@ -30,9 +30,15 @@ struct GroupStatisticsArgs {
   std::int32_t* down = nullptr;  ///< [n_levels][16]: x_k > -y >= x_{k+1}
   double* lagged = nullptr;      ///< [lags][16] sums of x_k x_{k+l}, or nullptr
   std::int64_t lags = 0;
+  /// A record in pieces: nullptr for the first piece; for a later one the last sample of the
+  /// piece before (16 lanes). The outputs then hold the record so far and are added to (sums
+  /// continued in sample order, extremes merged, the pair prev -> base[0] counted): the same bits
+  /// as one call over the whole record when every piece but the last is a multiple of 256 rows.
+  /// No lagged products in pieces (lagged must be nullptr).
+  const float* prev = nullptr;
 };
 
-/// Fills (overwrites) every output of `a`.
+/// Fills (overwrites) every output of `a`, or adds to them when a.prev is set.
 void group_statistics(CpuArch arch, const GroupStatisticsArgs& a);
 
 /// Arch functor behind group_statistics; operator() is defined in group_statistics_impl.hpp.

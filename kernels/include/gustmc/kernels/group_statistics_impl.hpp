@@ -39,6 +39,19 @@ struct Moments {
     for (int j = 0; j < ND; ++j) s1[j] = s2[j] = s3[j] = s4[j] = D(0.0);
     for (int j = 0; j < NF; ++j) mx[j] = mn[j] = F::load_unaligned(first_row + j * F::size);
   }
+  /// The record so far (a later piece): the sums and extremes in a's outputs.
+  explicit Moments(const GroupStatisticsArgs& a) {
+    for (int j = 0; j < ND; ++j) {
+      s1[j] = D::load_unaligned(a.s1 + j * D::size);
+      s2[j] = D::load_unaligned(a.s2 + j * D::size);
+      s3[j] = D::load_unaligned(a.s3 + j * D::size);
+      s4[j] = D::load_unaligned(a.s4 + j * D::size);
+    }
+    for (int j = 0; j < NF; ++j) {
+      mx[j] = F::load_unaligned(a.max + j * F::size);
+      mn[j] = F::load_unaligned(a.min + j * F::size);
+    }
+  }
   void store(const GroupStatisticsArgs& a) const {
     for (int j = 0; j < ND; ++j) {
       s1[j].store_unaligned(a.s1 + j * D::size);
@@ -186,9 +199,18 @@ void GroupStatistics::operator()(Arch, const GroupStatisticsArgs& a) const {
   // registers. (One sweep over all levels per sample keeps 2 n_levels counter vectors live, more
   // than the registers hold: they went to memory at every sample, 4x slower.)
   constexpr std::int64_t kTile = 256;
-  group_detail::Moments<Arch> m(a.base);
-  for (int i = 0; i < a.n_levels; ++i)
-    for (int g = 0; g < G; ++g) a.up[i * G + g] = a.down[i * G + g] = 0;
+  group_detail::Moments<Arch> m = a.prev ? group_detail::Moments<Arch>(a) : group_detail::Moments<Arch>(a.base);
+  if (!a.prev) {
+    for (int i = 0; i < a.n_levels; ++i)
+      for (int g = 0; g < G; ++g) a.up[i * G + g] = a.down[i * G + g] = 0;
+  } else if (a.n > 0) {  // the pair that spans the two pieces
+    for (int i = 0; i < a.n_levels; ++i)
+      for (int g = 0; g < G; ++g) {
+        const float p = a.prev[g], q = a.base[g], y = a.levels[i];
+        a.up[i * G + g] += (p < y) & (q >= y);
+        a.down[i * G + g] += (p > -y) & (q <= -y);
+      }
+  }
   for (std::int64_t t0 = 0; t0 < a.n; t0 += kTile) {
     const std::int64_t t1 = std::min(a.n, t0 + kTile);
     group_detail::moments(a.base + t0 * a.ld, t1 - t0, a.ld, m);
