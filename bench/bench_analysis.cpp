@@ -110,6 +110,52 @@ void in_situ_study(benchmark::State& st, const std::string& method) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
+// The study shape, scaled down in realizations only: records of 10^6 samples (4 x 10^6 ft
+// at 4 ft), 256 realizations, every statistic; the PSD and autocovariance subsets are the first
+// 16 realizations (1/16 of this ensemble; the defaults, 256 and 16, are 1/390 of a 10^5 study).
+constexpr std::int64_t kLongRealizations = 256;
+constexpr double kLongLength = 4.0e6;
+RunConfig long_config(const std::string& method) {
+  RunConfig c = config(method, false, kLongRealizations, kLongLength);
+  c.analysis.welch_segment = 0;
+  c.analysis.max_lag = 0;
+  return c;
+}
+// The generator alone on long records, both ways it can run: whole records per granule (the
+// kernel's stores stream a 64 MB component out of cache) and in pieces of 8192 samples into a
+// buffer that stays in L2 (generate_pieces, what the streamed analysis uses; nothing reads them).
+// The in-situ ratio is taken against the faster of the two.
+void generate_only_long(benchmark::State& st, const std::string& method, bool pieces) {
+  const RunConfig c = long_config(method);
+  const auto gen = make_generator(c);
+  const std::int64_t g = realization_granule(*gen);
+  const std::int64_t n = (c.realizations + g - 1) / g;
+  for (auto _ : st) {
+    if (!pieces) {
+      generate_granules(*gen, c);
+      continue;
+    }
+#pragma omp parallel
+    {
+      EnsembleBuffer buf(*gen, g);
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t i = 0; i < n; ++i)
+        gen->generate_pieces(c.seed, std::uint64_t(i * g), g, buf.view(), 8192,
+                             [&](const std::vector<Component>& group, std::int64_t, std::int64_t) {
+                               benchmark::DoNotOptimize(buf.view()[group[0]][0]);
+                             });
+    }
+  }
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+void in_situ_long(benchmark::State& st, const std::string& method) {
+  const RunConfig c = long_config(method);
+  const auto gen = make_generator(c);
+  for (auto _ : st) run_with_analysis(c, *gen);
+  std::filesystem::remove(c.output.path);
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
 void analysis_only(benchmark::State& st, bool loads) {
   const RunConfig c = config("sos-rotation", loads);
   const auto gen = make_generator(c);
@@ -192,3 +238,12 @@ BENCHMARK_CAPTURE(generate_only_study, sos_reinsch, std::string("sos-reinsch"))-
 BENCHMARK_CAPTURE(in_situ_study, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_study, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ_study, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, sos_rotation_pieces, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, sos_reinsch_pieces, std::string("sos-reinsch"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(generate_only_long, dryden_exact_pieces, std::string("dryden-exact"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();

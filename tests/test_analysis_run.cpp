@@ -105,6 +105,39 @@ TEST(AnalysisRun, DrydenChannelByChannelEqualsAnalyzeOfTheStoredFile) {
   expect_same(*r.analysis, fa.results);
 }
 
+// Long records past the PSD and autocovariance subsets go in pieces of 8192 samples (generate_pieces
+// -> prepare_piece, each piece read while in cache): the same statistics, bit for bit, as a run
+// that stores every history and analyses whole granules; a loads model (whose response needs every
+// component at once) or stored rows keep the whole-record path.
+TEST(AnalysisRun, LongRecordsInPiecesGiveTheSameStatistics) {
+  TempDir dir;
+  const std::vector<std::string> common = {"run.length_ft=70000", "loads.model=none",
+                                           "analysis.psd_realizations=16",
+                                           "analysis.acov_realizations=16",
+                                           "generator.method=sos-rotation"};
+  auto with = [&](std::vector<std::string> e) {
+    e.insert(e.begin(), common.begin(), common.end());
+    return e;
+  };
+  const RunConfig full = test::small_analysis_config(dir / "full.h5", 48, with({}));
+  ASSERT_EQ(full.samples, 17500);
+  const RunSummary a = run(full);
+  EXPECT_EQ(a.write.stats.pieced_realizations, 0);  // every history stored
+  const RunSummary b = run(test::small_analysis_config(
+      dir / "stats.h5", 48, with({"output.store=statistics", "output.keep_histories=0"})));
+  EXPECT_EQ(b.write.stats.pieced_realizations, 32);  // realizations 16 ... 47
+  expect_same(*a.analysis, *b.analysis);
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(a.write.stats.moments[c].sum, b.write.stats.moments[c].sum);
+    EXPECT_EQ(a.write.stats.moments[c].sum_squares, b.write.stats.moments[c].sum_squares);
+  }
+  const RunSummary c = run(test::small_analysis_config(
+      dir / "loads.h5", 48,
+      {"run.length_ft=70000", "analysis.psd_realizations=16", "analysis.acov_realizations=16",
+       "output.store=statistics", "output.keep_histories=0"}));
+  EXPECT_EQ(c.write.stats.pieced_realizations, 0);
+}
+
 // q and r have no closed-form autocorrelation; the analysis' target is the cosine transform of
 // the sampled spectrum (ChannelModel::autocorrelation). dryden-exact with the MIL-F-8785C rate
 // filters samples the continuous process exactly, so its discrete system's C Phi^l P C' is the

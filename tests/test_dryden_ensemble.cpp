@@ -93,6 +93,46 @@ TEST(DrydenEnsemble, ComponentGroupsGenerateAloneWithTheSameBits) {
   }
 }
 
+// generate_pieces (the streamed in-situ path): each channel in pieces of 256 and 768 samples of a
+// 1800-sample record, the filter state and the delay ring (q, r by differences: a pre-roll of lag
+// steps, so pieces start inside a Philox quad) carried over: generate()'s bits.
+TEST(DrydenEnsemble, PiecesGiveTheBitsOfTheWholeRecord) {
+  for (RateMethod m : {RateMethod::differences, RateMethod::filter}) {
+    DrydenEnsembleConfig cfg = all_six(DrydenFilter::exact, m);
+    cfg.n_samples = 1800;
+    cfg.tail = {33.0, 47.0, false};
+    const DrydenEnsemble g(cfg);
+    ASSERT_TRUE(g.generates_pieces());
+    if (m == RateMethod::differences) {
+      bool off_quad = false;
+      for (const auto& ch : g.channels()) off_quad |= ch.pre_roll % 4 != 0;
+      EXPECT_TRUE(off_quad);
+    }
+    const std::int64_t count = 40;
+    Batch whole(g, count);
+    g.generate(5, 300, count, whole.view);
+    for (std::int64_t piece : {256, 768}) {
+      Batch part(g, count);
+      BatchView<float> v = part.view;
+      std::int64_t next = 0, pieces = 0;
+      g.generate_pieces(5, 300, count, v, piece,
+                        [&](const std::vector<Component>& group, std::int64_t n0, std::int64_t n) {
+                          if (n0 == 0) next = 0;
+                          ASSERT_EQ(n0, next);
+                          next = n0 + n;
+                          ++pieces;
+                          for (Component c : group)
+                            for (std::int64_t k = 0; k < n; ++k)
+                              for (std::int64_t r = 0; r < count; ++r)
+                                ASSERT_EQ(v[c][k * v.ld + r], whole.at(c, n0 + k, r))
+                                    << component_name(c) << " piece " << piece << " sample " << n0 + k;
+                        });
+      EXPECT_EQ(next, 1800);
+      EXPECT_EQ(pieces, 4 * ((1800 + piece - 1) / piece));  // four channels
+    }
+  }
+}
+
 TEST(DrydenEnsemble, ArchesAgreeWithinFp32Rounding) {
   auto cfg = all_six();
   std::vector<Batch> out;

@@ -142,6 +142,41 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
   }
 }
 
+void DrydenEnsemble::generate_pieces(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                                     const BatchView<float>& out, std::int64_t piece,
+                                     const PieceDone& done) const {
+  require(count >= 0, "generate.count", static_cast<double>(count), "[0, inf)");
+  require(piece > 0 && piece % 256 == 0, "piece", static_cast<double>(piece),
+          "positive multiples of 256 samples");
+  const std::int64_t padded = (count + lanes_ - 1) / lanes_ * lanes_;
+  require(out.ld >= padded && out.ld % lanes_ == 0, "generate.ld", static_cast<double>(out.ld),
+          std::string(">= count rounded up to ").append(std::to_string(lanes_)).append(" and a multiple of it"));
+  require(out.n_samples >= std::min(piece, n_samples_), "generate.n_samples",
+          static_cast<double>(out.n_samples), std::string(">= the piece, ").append(std::to_string(piece)));
+  if (count == 0) return;
+  std::vector<float> state;
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    const DrydenChannelPlan& ch = channels_[c];
+    std::vector<Component> group;
+    if (ch.store_main && out[ch.main]) group.push_back(ch.main);
+    if (ch.has_rate && out[ch.rate]) group.push_back(ch.rate);
+    if (group.empty()) continue;
+    const std::int64_t lag = ch.rate_by_difference ? ch.delay.samples : 0;
+    state.assign(std::size_t(padded / lanes_ * (coeffs_[c].states + lag) * lanes_), 0.0f);
+    for (std::int64_t n0 = 0; n0 < n_samples_; n0 += piece) {
+      const std::int64_t n = std::min(piece, n_samples_ - n0);
+      kernels::DrydenChannelArgs a =
+          dryden_channel_args(ch, coeffs_[c], n, out.ld, seed, first, 0, padded);
+      a.sample_begin = n0;
+      a.state = state.data();
+      a.out_main = ch.store_main ? out[ch.main] : nullptr;
+      a.out_rate = ch.has_rate ? out[ch.rate] : nullptr;
+      kernels::dryden_channel_cpu(arch_, a);
+      done(group, n0, n);
+    }
+  }
+}
+
 std::vector<std::vector<Component>> DrydenEnsemble::component_groups() const {
   std::vector<std::vector<Component>> g;
   for (const DrydenChannelPlan& ch : channels_) {

@@ -23,6 +23,9 @@ namespace gustmc {
 namespace {
 
 constexpr std::int64_t kAlignFloats = 16;  // 64 bytes: a zmm register, a cache line
+/// Samples per piece of the streamed in-situ path: 16 lanes x 8192 x 4 B = 512 KiB of a
+/// component, in L2 (2 MiB per core here) while the sink reads it.
+constexpr std::int64_t kPieceSamples = 8192;
 
 std::int64_t round_up(std::int64_t n, std::int64_t m) { return (n + m - 1) / m * m; }
 
@@ -219,6 +222,16 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   for (std::size_t c = 0; c < C; ++c)
     sums_from_sink[c] = sink.provides_realization_sums(stats.moments[c].component);
   std::vector<double> s1(2 * per_slot), s2(s1.size());
+  // Records of at least two pieces go in pieces where the generator and the sink take them (no
+  // rows to copy, the sums from the sink); piece_prev[thread] holds each component's last sample
+  // of the piece before.
+  bool all_sums = true;
+  for (char f : sums_from_sink) all_sums &= f != 0;
+  const bool piece_capable = !into_block && all_sums && generator.generates_pieces() &&
+                             generator.samples() >= 2 * kPieceSamples;
+  std::vector<std::vector<float>> piece_prev(
+      piece_capable ? static_cast<std::size_t>(threads) : 0,
+      std::vector<float>(static_cast<std::size_t>(6 * g)));
 
   // The run as one stream of granules (block b = granules [b G, (b + 1) G)), taken in order by
   // one team that lives for the whole run: no barrier at the end of each block (a thread that
@@ -243,7 +256,7 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   std::atomic<std::int64_t> left[2] = {0, 0};  // granules of the block in buffer i not yet done
   bool done = false, stop = false;
   std::exception_ptr writer_failure, failure;
-  std::atomic<std::int64_t> written{0}, next{0};
+  std::atomic<std::int64_t> written{0}, next{0}, pieced{0};
   std::atomic<bool> failed{false}, cancelled{false};
   double write_s = 0;
   for (int i = 0; i < 2 && i < n_blocks; ++i) left[i] = block_granules(i);
@@ -363,7 +376,41 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
           // it is in cache: a granule of every component (16 x 12,500 x 6 floats, 4.8 MB) is
           // more than L2 holds, one component (0.8 MB) is not.
           const std::uint64_t first_r = first + static_cast<std::uint64_t>(r0);
-          for (const std::vector<Component>& group : into_block ? all_groups : groups) {
+          const bool in_pieces = !into_block && piece_capable &&
+                                 sink.takes_pieces(row, r0, r1, view.n_samples);
+          if (in_pieces) {
+            // Long records the sink only reduces: each component group in pieces of
+            // kPieceSamples samples, each handed over while it is in L2 (a whole 10^6-sample
+            // component of a granule is 64 MB).
+            std::vector<float>& last = piece_prev[static_cast<std::size_t>(omp_get_thread_num())];
+            BatchView<float> prev = sub;
+            prev.n_samples = 1;
+            for (auto& p : prev.component) p = nullptr;
+            double in_sink = 0;
+            const double t0 = thread_cpu_s();
+            generator.generate_pieces(
+                options.seed, first_r, g, sub, kPieceSamples,
+                [&](const std::vector<Component>& group, std::int64_t n0, std::int64_t n) {
+                  const double ts = thread_cpu_s();
+                  BatchView<float> piece = sub;
+                  piece.n_samples = n;
+                  for (auto& p : piece.component) p = nullptr;
+                  for (Component comp : group) piece.component[int(comp)] = sub[comp];
+                  sink.prepare_piece(row, view.n_realizations, r0, r1, piece, group, n0,
+                                     n0 > 0 ? &prev : nullptr);
+                  for (Component comp : group) {  // sample n0 + n - 1 for the next piece
+                    float* dst = last.data() + static_cast<std::size_t>(int(comp) * g);
+                    std::copy(sub[comp] + (n - 1) * sub.ld, sub[comp] + (n - 1) * sub.ld + g, dst);
+                    prev.component[int(comp)] = dst;
+                  }
+                  in_sink += thread_cpu_s() - ts;
+                });
+            kernel_s += thread_cpu_s() - t0 - in_sink;
+            prepare_s += in_sink;
+            pieced += r1 - r0;
+          }
+          for (const std::vector<Component>& group :
+               in_pieces ? std::vector<std::vector<Component>>{} : into_block ? all_groups : groups) {
             BatchView<float> part = sub;
             if (!into_block) {
               part.component = {};
@@ -434,6 +481,7 @@ EnsembleRunStats run_ensemble(const EnsembleGenerator& generator, const Ensemble
   stats.moments_s = moments_s;
   stats.prepare_s = prepare_s;
   stats.wait_s = wait_s;
+  stats.pieced_realizations = pieced.load();
   stats.blocks = blocks_complete;
   if (writer_failure) std::rethrow_exception(writer_failure);
   if (failure) std::rethrow_exception(failure);

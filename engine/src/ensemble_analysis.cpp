@@ -450,6 +450,35 @@ void EnsembleAnalysis::prepare_components(std::int64_t row, std::int64_t rows, s
   }
 }
 
+bool EnsembleAnalysis::takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
+                                    std::int64_t n_samples) const {
+  if (loads_) return false;  // the response needs every component of the granule at once
+  for (std::size_t ch = 0; ch < components_.size(); ++ch)
+    if (!stats_[ch].streamable(n_samples, row + begin, end - begin)) return false;
+  return true;
+}
+
+void EnsembleAnalysis::prepare_piece(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                                     std::int64_t end, const BatchView<float>& piece,
+                                     const std::vector<Component>& group, std::int64_t n0,
+                                     const BatchView<float>* prev) {
+  const std::int64_t m = end - begin;
+  if (begin < 0 || end > rows || m <= 0)
+    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
+  Slot& s = slot_for(row, rows, piece.n_samples);
+  for (std::size_t ch = 0; ch < components_.size(); ++ch) {
+    const Component c = components_[ch];
+    if (std::find(group.begin(), group.end(), c) == group.end()) continue;
+    if (!piece[c] || (n0 > 0 && !(prev && (*prev)[c])))
+      throw Error(Errc::invalid_input, "analysis", "component missing from the piece");
+    stats_[ch].compute_record_piece(piece[c], piece.n_samples, piece.ld, 0, m, n0,
+                                    n0 > 0 ? (*prev)[c] : nullptr, s.records[ch].data() + begin);
+    if (n0 == 0)
+      std::fill_n(s.done.begin() + std::ptrdiff_t(ch * std::size_t(s.ld) + std::size_t(begin)), m,
+                  std::uint8_t{1});
+  }
+}
+
 bool EnsembleAnalysis::provides_realization_sums(Component c) const {
   for (std::size_t ch = 0; ch < components_.size(); ++ch)
     if (components_[ch] == c) return stats_[ch].options().skip_samples == 0;

@@ -751,6 +751,15 @@ class TeeSink final : public BlockSink {
                           const std::vector<Component>& group) override {
     if (also_) also_->prepare_components(row, rows, begin, end, granule, group);
   }
+  bool takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    std::int64_t n_samples) const override {
+    return row + begin >= stored_ && also_ && also_->takes_pieces(row, begin, end, n_samples);
+  }
+  void prepare_piece(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                     const BatchView<float>& piece, const std::vector<Component>& group,
+                     std::int64_t n0, const BatchView<float>* prev) override {
+    also_->prepare_piece(row, rows, begin, end, piece, group, n0, prev);
+  }
   bool provides_realization_sums(Component c) const override {
     return also_ && also_->provides_realization_sums(c);
   }

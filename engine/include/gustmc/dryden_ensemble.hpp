@@ -55,6 +55,10 @@ class DrydenEnsemble : public EnsembleGenerator {
   std::vector<Component> components() const override { return model_.components; }
   /// One per channel: its main output (where stored) and its rate (q on w, r on v).
   std::vector<std::vector<Component>> component_groups() const override;
+  bool generates_pieces() const override { return true; }
+  /// Channel by channel, each in pieces: the filter state and delay ring carried between them.
+  void generate_pieces(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                       const BatchView<float>& out, std::int64_t piece, const PieceDone& done) const override;
   std::int64_t samples() const override { return n_samples_; }
   double dx_ft() const override { return dx_ft_; }
   int lane_multiple() const override { return lanes_; }

@@ -123,6 +123,27 @@ class BlockSink {
                                   const std::vector<Component>& group) {
     (void)row, (void)rows, (void)begin, (void)end, (void)granule, (void)group;
   }
+  /// Whether realizations [begin, end) of the block at `row` (records of n_samples samples) may be
+  /// generated in pieces of samples (EnsembleGenerator::generate_pieces, for records longer than
+  /// a few pieces) and handed over by prepare_piece alone: the sink needs nothing of them but what
+  /// it computes piece by piece, no rows (row_destination is nullptr for them) and provides the
+  /// realization sums of every component. prepare_granule still follows, with the granule's
+  /// values unspecified.
+  virtual bool takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
+                            std::int64_t n_samples) const {
+    (void)row, (void)begin, (void)end, (void)n_samples;
+    return false;
+  }
+  /// Samples [n0, n0 + piece.n_samples) of the group's components of realizations [begin, end) in
+  /// rows [0, piece.n_samples) of `piece` (lanes as in prepare_granule), in sample order per
+  /// group; `prev` (n0 > 0) holds each component's sample n0 - 1 in its row 0 (same lanes), else
+  /// nullptr. Same threads and concurrency as prepare_granule.
+  virtual void prepare_piece(std::int64_t row, std::int64_t rows, std::int64_t begin,
+                             std::int64_t end, const BatchView<float>& piece,
+                             const std::vector<Component>& group, std::int64_t n0,
+                             const BatchView<float>* prev) {
+    (void)row, (void)rows, (void)begin, (void)end, (void)piece, (void)group, (void)n0, (void)prev;
+  }
   /// Whether the sink computes, in prepare_rows / prepare_granule, each realization's sums of x
   /// and x^2 of component c over all its samples (double, in sample order: the bits of
   /// run_ensemble's own moments pass), so that run_ensemble can take them from realization_sums
@@ -171,6 +192,7 @@ struct EnsembleRunStats {
   double prepare_s = 0;     ///< CPU seconds of the generating threads in BlockSink::prepare_rows
   double wait_s = 0;       ///< generating threads waiting for a free block buffer (writer behind), summed
   std::size_t buffer_bytes = 0;  ///< the two SoA blocks, or the per-thread granule buffers
+  std::int64_t pieced_realizations = 0;  ///< generated in pieces of samples (BlockSink::takes_pieces)
 };
 
 /// Realizations per block: `chunk_rows` times the smallest multiple that gives each thread at

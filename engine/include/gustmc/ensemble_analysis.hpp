@@ -141,6 +141,13 @@ class EnsembleAnalysis final : public BlockSink {
   void prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
                           std::int64_t end, const BatchView<float>& granule,
                           const std::vector<Component>& group) override;
+  /// Records the statistics take in pieces: no loads model, and none of the records gets a
+  /// Welch periodogram or an autocovariance (past psd_realizations and acov_realizations).
+  bool takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
+                    std::int64_t n_samples) const override;
+  void prepare_piece(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                     const BatchView<float>& piece, const std::vector<Component>& group,
+                     std::int64_t n0, const BatchView<float>* prev) override;
   /// Never reads the block once its realizations were prepared (prepare_rows or prepare_granule).
   bool reads_block() const override { return false; }
   /// The gust components' records hold sum x and sum x^2 over every sample (no skip).

@@ -83,9 +83,24 @@ GUSTMC_HD void dryden_channel_groups(const DrydenChannelArgs& a, std::int64_t co
 
   LaneCounters<U> lc[G];
   V x[G][K];
+  constexpr bool diff = Diff;
+  const int lag = diff ? a.lag : 1;
+  V ring[diff ? G : 1][diff ? dryden_max_lag : 1];
+  // Steps [s_begin, s_end) of the recursion, step s making output sample s - pre_roll: the whole
+  // record from step 0 (pre-roll included), or a later piece continuing from a.state.
+  const std::int64_t s_begin = a.sample_begin == 0 ? 0 : a.sample_begin + a.pre_roll;
+  const std::int64_t s_end = a.sample_begin + a.n_samples + a.pre_roll;
+  const std::int64_t per_vector = static_cast<std::int64_t>(K + (diff ? lag : 0)) * W;
   for (int g = 0; g < G; ++g) {
     const std::uint64_t r0 = a.first_realization + static_cast<std::uint64_t>(col0 + g * W);
     lc[g] = lane_counters<U>(a.seed, purpose_noise, cf.component, r0);
+    if (s_begin > 0) {
+      const float* st = a.state + (col0 + g * W - a.column_begin) / W * per_vector;
+      for (int i = 0; i < K; ++i) x[g][i] = L::loadu(st + i * W);
+      if constexpr (diff)
+        for (int j = 0; j < lag; ++j) ring[g][j] = L::loadu(st + (K + j) * W);
+      continue;
+    }
     // Stationary start x_0 = init z, z from the initial_state stream (normals 0 ... K-1).
     const LaneCounters<U> li = lane_counters<U>(a.seed, purpose_init, cf.component, r0);
     V z[4];
@@ -97,22 +112,19 @@ GUSTMC_HD void dryden_channel_groups(const DrydenChannelArgs& a, std::int64_t co
     }
   }
 
-  constexpr bool diff = Diff;
-  const int lag = diff ? a.lag : 1;
-  V ring[diff ? G : 1][diff ? dryden_max_lag : 1];
-  int pos = 0;
+  int pos = diff ? static_cast<int>(s_begin % lag) : 0;  // the ring's pointer moves once per step
   const V scale = L::broadcast(a.rate_scale);
-  const std::int64_t total = a.n_samples + a.pre_roll;
 
-  for (std::int64_t s = 0; s < total; s += 4) {
+  for (std::int64_t s = s_begin - s_begin % 4; s < s_end; s += 4) {
     V e[G][4 * M];
     const std::uint64_t call0 = static_cast<std::uint64_t>(s / 4) * M;
     for (int i = 0; i < M; ++i)
       for (int g = 0; g < G; ++g) lane_normal_quad<V, U>(lc[g], call0 + i, &e[g][4 * i]);
     for (int h = 0; h < 4; ++h) {
       const std::int64_t sh = s + h;
-      if (sh >= total) break;
-      const std::int64_t n = sh - a.pre_roll;
+      if (sh < s_begin) continue;
+      if (sh >= s_end) break;
+      const std::int64_t n = sh - a.pre_roll, row = n - a.sample_begin;
       for (int g = 0; g < G; ++g) {
         V y = o0[0] * x[g][0];
         for (int i = 1; i < K; ++i) y = L::fmadd(o0[i], x[g][i], y);
@@ -121,15 +133,15 @@ GUSTMC_HD void dryden_channel_groups(const DrydenChannelArgs& a, std::int64_t co
           const V past = ring[g][pos];  // y_{s - lag} (unset while s < lag, i.e. in the pre-roll)
           ring[g][pos] = y;
           if (n >= 0) {
-            if (a.out_main) L::storeu(a.out_main + n * a.ld + col, a.main_delayed ? past : y);
-            if (a.out_rate) L::storeu(a.out_rate + n * a.ld + col, (y - past) * scale);
+            if (a.out_main) L::storeu(a.out_main + row * a.ld + col, a.main_delayed ? past : y);
+            if (a.out_rate) L::storeu(a.out_rate + row * a.ld + col, (y - past) * scale);
           }
         } else {
-          if (a.out_main) L::storeu(a.out_main + n * a.ld + col, y);
+          if (a.out_main) L::storeu(a.out_main + row * a.ld + col, y);
           if (a.out_rate) {
             V y1 = o1[0] * x[g][0];
             for (int i = 1; i < K; ++i) y1 = L::fmadd(o1[i], x[g][i], y1);
-            L::storeu(a.out_rate + n * a.ld + col, y1);
+            L::storeu(a.out_rate + row * a.ld + col, y1);
           }
         }
         // x_{s+1} = phi x_s + gamma e_s: the recursive chain is one fmadd deep per state.
@@ -147,6 +159,13 @@ GUSTMC_HD void dryden_channel_groups(const DrydenChannelArgs& a, std::int64_t co
       }
     }
   }
+  if (a.state)
+    for (int g = 0; g < G; ++g) {
+      float* st = a.state + (col0 + g * W - a.column_begin) / W * per_vector;
+      for (int i = 0; i < K; ++i) L::storeu(st + i * W, x[g][i]);
+      if constexpr (diff)
+        for (int j = 0; j < lag; ++j) L::storeu(st + (K + j) * W, ring[g][j]);
+    }
 }
 
 /// Philox words of one vector of realizations (noise benchmark / known-answer test).

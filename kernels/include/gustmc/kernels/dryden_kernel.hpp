@@ -43,7 +43,14 @@ struct DrydenChannelArgs {
   int lag = 0;                      ///< 1 ... dryden_max_lag when rate_by_difference
   float rate_scale = 0;             ///< sign / d [1/ft] for differences
   int pre_roll = 0;                 ///< steps run before sample 0 (lag for differences, else 0)
-  std::int64_t n_samples = 0;
+  std::int64_t n_samples = 0;       ///< output samples of this call (rows of out_main / out_rate)
+  /// A record in pieces: the output sample of row 0 (0: the record starts here, with the
+  /// stationary start and the pre-roll); a later piece continues from `state`.
+  std::int64_t sample_begin = 0;
+  /// Pieces: the filter state and the delay ring of each vector of columns, [(column -
+  /// column_begin) / lanes][states + lag][lanes] floats, written at the end of every call and read
+  /// at the start of a later piece; nullptr for a whole record.
+  float* state = nullptr;
   std::int64_t ld = 0;
   std::uint64_t seed = 0;
   std::uint64_t first_realization = 0;  ///< realization of buffer column 0
