@@ -156,6 +156,29 @@ void in_situ_long(benchmark::State& st, const std::string& method) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
+// The statistics' arithmetic alone: one piece of 16 realizations x 8192 samples of component c
+// (sos-reinsch, L2-resident, as the streamed path hands it over), moments, extremes and the
+// crossings of the default 11 levels of both signs; one thread.
+void statistics_piece(benchmark::State& st, Component comp) {
+  RunConfig c = config("sos-reinsch", false, 16, 8192 * 4.0);
+  c.analysis.welch_segment = 0;
+  c.analysis.max_lag = 0;
+  const auto gen = make_generator(c);
+  EnsembleBuffer buf(*gen, 16);
+  gen->generate(c.seed, 0, 16, buf.view());
+  StatisticsOptions o;
+  o.dx = c.dx_ft;
+  o.welch_segment = 0;
+  o.max_lag = 0;
+  const double sigma = std::sqrt(ComponentSpectrum::make(comp, c.parameters).variance());
+  for (double h : c.analysis.levels_sigma) o.levels.push_back(h * sigma);
+  ComponentStatistics cs(comp, o);
+  std::vector<RecordStatistics> rec(16);
+  const BatchView<float> v = buf.view();
+  for (auto _ : st) cs.compute_record_piece(v[comp], v.n_samples, v.ld, 0, 16, 0, nullptr, rec.data());
+  st.SetItemsProcessed(st.iterations() * 16 * v.n_samples);
+}
+
 void analysis_only(benchmark::State& st, bool loads) {
   const RunConfig c = config("sos-rotation", loads);
   const auto gen = make_generator(c);
@@ -170,16 +193,19 @@ void analysis_only(benchmark::State& st, bool loads) {
 }
 
 // The fixed part of an analysis (spectral integrals, the SoS characteristic functions, the
-// comparisons): construction and results() over one group of 16 realizations.
-void analysis_setup(benchmark::State& st, bool loads) {
-  RunConfig c = config("sos-rotation", loads);
+// comparisons): construction and results(), the statistics of the 16 records it reports on not
+// timed.
+void analysis_setup(benchmark::State& st, const std::string& method, bool loads) {
+  RunConfig c = config(method, loads);
   c.realizations = 16;
   const auto gen = make_generator(c);
   EnsembleBuffer buf(*gen, 16);
   generate_parallel(*gen, c.seed, 0, 16, buf.view());
   for (auto _ : st) {
     EnsembleAnalysis a(c, gen->components(), gen->attributes(), make_loads_model(c));
+    st.PauseTiming();  // the 16 records' statistics are not set-up
     a.write_block(0, 16, buf.view());
+    st.ResumeTiming();
     benchmark::DoNotOptimize(a.results());
   }
 }
@@ -218,8 +244,10 @@ BENCHMARK_CAPTURE(statistics_pass, moments_and_11_levels, Part::crossings)->Unit
 BENCHMARK_CAPTURE(statistics_pass, moments_and_psd_1024, Part::psd)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(statistics_pass, moments_and_acov_256, Part::acov)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-BENCHMARK_CAPTURE(analysis_setup, gusts, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(analysis_setup, gusts_and_loads, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_setup, gusts, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_setup, gusts_and_loads, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_setup, dryden_gusts, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(analysis_setup, dryden_gusts_and_loads, std::string("dryden-exact"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ_exceedance, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -247,3 +275,8 @@ BENCHMARK_CAPTURE(in_situ_long, sos_reinsch, std::string("sos-reinsch"))->Unit(b
 BENCHMARK_CAPTURE(generate_only_long, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, dryden_exact_pieces, std::string("dryden-exact"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(in_situ_long, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(statistics_piece, u, Component::u)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(statistics_piece, w, Component::w)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(statistics_piece, p, Component::p)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(statistics_piece, q, Component::q)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(statistics_piece, r, Component::r)->Unit(benchmark::kMicrosecond);

@@ -1,7 +1,7 @@
 // The group statistics kernel (kernels/group_statistics_impl.hpp: explicit SIMD moments, tiled
 // crossings with float counters, register-blocked lagged products) on every arch this CPU runs,
 // against the definitions written as plain scalar loops: identical bits (moments and lagged sums
-// in double in sample order, counts exact), for lengths that are not multiples of the tiles (256
+// in double in sample order, counts exact), for lengths that are not multiples of the tiles (64
 // rows, 1024 rows, 4 lags) and levels that fall on sample values.
 #include <gtest/gtest.h>
 
@@ -119,7 +119,7 @@ TEST(GroupStatistics, EveryArchGivesTheDefinitionsBitForBit) {
 }
 
 // Smooth records (slow sines of different phases and amplitudes, 1000 samples per period): most
-// tiles of 256 rows reach only some levels, and the sweeps of the others are skipped; the counts,
+// tiles of 64 rows reach only some levels, and the sweeps of the others are skipped; the counts,
 // moments and extremes are still the definitions' bit for bit, including the pair that spans two
 // tiles.
 TEST(GroupStatistics, SkippedLevelsOfSmoothRecordsCountTheSame) {
@@ -130,7 +130,7 @@ TEST(GroupStatistics, SkippedLevelsOfSmoothRecordsCountTheSame) {
     for (std::int64_t k = 0; k < n; ++k)
       for (int g = 0; g < G; ++g)
         x[std::size_t(k * ld + g)] = float((0.5 + 0.2 * g) * std::sin(2.0 * 3.141592653589793 * double(k) / 1000.0 + 0.4 * g));
-    // a sample exactly on a level at a tile boundary (the pair (255, 256) spans two tiles)
+    // a sample exactly on a level at a tile boundary (the pair (255, 256) spans two tiles of 64)
     x[std::size_t(256 * ld + 3)] = 1.0f;
     const Reference ref = reference(x, n, ld, levels, 0);
     std::int64_t crossings = 0;
