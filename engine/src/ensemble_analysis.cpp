@@ -606,9 +606,11 @@ AnalysisResults EnsembleAnalysis::results() const {
       // window's autocorrelation; it differs from Phi_s where Phi_s changes within a few bins.
       const std::size_t N = s.psd().segment_length();
       const bool expect = m.autocorrelation && !lines;
-      std::vector<double> cw, Rm;
+      std::vector<double> cw, Rm, cos_table;
       double wpow = 0;
       if (expect) {
+        cos_table.resize(N);  // cos(2 pi j / N): the sums below take k m mod N
+        for (std::size_t j = 0; j < N; ++j) cos_table[j] = std::cos(2.0 * kPi * double(j) / double(N));
         std::vector<double> w(N);
         for (std::size_t j = 0; j < N; ++j) {
           w[j] = 0.5 * (1.0 - std::cos(2.0 * kPi * double(j) / double(N)));
@@ -628,7 +630,7 @@ AnalysisResults EnsembleAnalysis::results() const {
         if (expect) {
           double sum = cw[0] * Rm[0];
           for (std::size_t mm = 1; mm < N; ++mm)
-            sum += 2.0 * cw[mm] * Rm[mm] * std::cos(2.0 * kPi * double(k * mm % N) / double(N));
+            sum += 2.0 * cw[mm] * Rm[mm] * cos_table[k * mm % N];
           const bool edge = k == 0 || k + 1 == r.omega.size();
           e = (edge ? 1.0 : 2.0) * dx / (2.0 * kPi * wpow) * sum;
         }
