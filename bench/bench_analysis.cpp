@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -25,8 +26,9 @@ using namespace gustmc;
 namespace {
 
 RunConfig config(const std::string& method, bool loads, std::int64_t realizations = 512,
-                 double length_ft = 100000.0) {
+                 double length_ft = 100000.0, const std::vector<std::string>& components = {}) {
   RunSettings s;
+  if (!components.empty()) s.set("run.components", components);
   s.set("generator.method", method);
   if (method.rfind("dryden-", 0) == 0) {  // the Dryden filters; q, r by the MIL-F-8785C filters
     s.set("turbulence.model", std::string("dryden"));
@@ -125,29 +127,69 @@ RunConfig long_config(const std::string& method) {
 // kernel's stores stream a 64 MB component out of cache) and in pieces of 8192 samples into a
 // buffer that stays in L2 (generate_pieces, what the streamed analysis uses; nothing reads them).
 // The in-situ ratio is taken against the faster of the two.
+void generate_pieces_only(const EnsembleGenerator& gen, const RunConfig& c) {
+  const std::int64_t g = realization_granule(gen);
+  const std::int64_t n = (c.realizations + g - 1) / g;
+#pragma omp parallel
+  {
+    EnsembleBuffer buf(gen, g);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t i = 0; i < n; ++i)
+      gen.generate_pieces(c.seed, std::uint64_t(i * g), g, buf.view(), 8192,
+                          [&](const std::vector<Component>& group, std::int64_t, std::int64_t) {
+                            benchmark::DoNotOptimize(buf.view()[group[0]][0]);
+                          });
+  }
+}
 void generate_only_long(benchmark::State& st, const std::string& method, bool pieces) {
   const RunConfig c = long_config(method);
   const auto gen = make_generator(c);
-  const std::int64_t g = realization_granule(*gen);
-  const std::int64_t n = (c.realizations + g - 1) / g;
   for (auto _ : st) {
-    if (!pieces) {
+    if (pieces)
+      generate_pieces_only(*gen, c);
+    else
       generate_granules(*gen, c);
-      continue;
-    }
-#pragma omp parallel
-    {
-      EnsembleBuffer buf(*gen, g);
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t i = 0; i < n; ++i)
-        gen->generate_pieces(c.seed, std::uint64_t(i * g), g, buf.view(), 8192,
-                             [&](const std::vector<Component>& group, std::int64_t, std::int64_t) {
-                               benchmark::DoNotOptimize(buf.view()[group[0]][0]);
-                             });
-    }
   }
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
+
+// The issue's study itself: 10^5 realizations x 10^6 samples (4 x 10^6 ft) of w, the default
+// analysis (Welch PSD of the first 256 realizations, autocovariance of the first 16, 11 levels),
+// generation alone in pieces against the whole in-situ run. Minutes per run: registered only
+// with GUSTMC_BENCH_ISSUE_STUDY=1 in the environment.
+RunConfig issue_study_config(const std::string& method) {
+  return config(method, false, 100000, 4.0e6, {"w"});
+}
+void generate_only_issue_study(benchmark::State& st, const std::string& method) {
+  const RunConfig c = issue_study_config(method);
+  const auto gen = make_generator(c);
+  for (auto _ : st) generate_pieces_only(*gen, c);
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+void in_situ_issue_study(benchmark::State& st, const std::string& method) {
+  const RunConfig c = issue_study_config(method);
+  const auto gen = make_generator(c);
+  std::int64_t file_bytes = 0;
+  for (auto _ : st) {
+    run_with_analysis(c, *gen);
+    file_bytes = std::int64_t(std::filesystem::file_size(c.output.path));
+  }
+  std::filesystem::remove(c.output.path);
+  st.counters["file_MB"] = double(file_bytes) / 1e6;
+  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+const int issue_study_registered = [] {
+  if (!std::getenv("GUSTMC_BENCH_ISSUE_STUDY")) return 0;
+  for (std::string m : {"sos-reinsch", "dryden-exact"}) {
+    benchmark::RegisterBenchmark(("generate_only_issue_study/" + m).c_str(),
+                                 [m](benchmark::State& st) { generate_only_issue_study(st, m); })
+        ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+    benchmark::RegisterBenchmark(("in_situ_issue_study/" + m).c_str(),
+                                 [m](benchmark::State& st) { in_situ_issue_study(st, m); })
+        ->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+  }
+  return 1;
+}();
 void in_situ_long(benchmark::State& st, const std::string& method) {
   const RunConfig c = long_config(method);
   const auto gen = make_generator(c);
