@@ -53,15 +53,25 @@ double samples(const RunConfig& c) {
 
 // The generator alone in its fastest layout: each thread generates granules (realization_granule,
 // 16 realizations) into a contiguous buffer of its own, dynamic schedule, as run_ensemble does
-// when no sink reads the block; nothing else touches the data.
-void generate_granules(const EnsembleGenerator& gen, const RunConfig& c) {
+// when no sink reads the block; nothing else touches the data. `pieces`: each granule's records
+// in pieces of 8192 samples (generate_pieces), the buffer's first rows reused.
+void generate_granules(const EnsembleGenerator& gen, const RunConfig& c, bool pieces = false) {
   const std::int64_t g = realization_granule(gen);
   const std::int64_t n = (c.realizations + g - 1) / g;
 #pragma omp parallel
   {
     EnsembleBuffer buf(gen, g);
+    const BatchView<float> v = buf.view();
+    auto piece_done = [&](const std::vector<Component>& group, std::int64_t, std::int64_t) {
+      benchmark::DoNotOptimize(v[group[0]][0]);
+    };
 #pragma omp for schedule(dynamic, 1)
-    for (std::int64_t i = 0; i < n; ++i) gen.generate(c.seed, std::uint64_t(i * g), g, buf.view());
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (pieces)
+        gen.generate_pieces(c.seed, std::uint64_t(i * g), g, v, 8192, piece_done);
+      else
+        gen.generate(c.seed, std::uint64_t(i * g), g, v);
+    }
   }
 }
 
@@ -127,29 +137,10 @@ RunConfig long_config(const std::string& method) {
 // kernel's stores stream a 64 MB component out of cache) and in pieces of 8192 samples into a
 // buffer that stays in L2 (generate_pieces, what the streamed analysis uses; nothing reads them).
 // The in-situ ratio is taken against the faster of the two.
-void generate_pieces_only(const EnsembleGenerator& gen, const RunConfig& c) {
-  const std::int64_t g = realization_granule(gen);
-  const std::int64_t n = (c.realizations + g - 1) / g;
-#pragma omp parallel
-  {
-    EnsembleBuffer buf(gen, g);
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t i = 0; i < n; ++i)
-      gen.generate_pieces(c.seed, std::uint64_t(i * g), g, buf.view(), 8192,
-                          [&](const std::vector<Component>& group, std::int64_t, std::int64_t) {
-                            benchmark::DoNotOptimize(buf.view()[group[0]][0]);
-                          });
-  }
-}
 void generate_only_long(benchmark::State& st, const std::string& method, bool pieces) {
   const RunConfig c = long_config(method);
   const auto gen = make_generator(c);
-  for (auto _ : st) {
-    if (pieces)
-      generate_pieces_only(*gen, c);
-    else
-      generate_granules(*gen, c);
-  }
+  for (auto _ : st) generate_granules(*gen, c, pieces);
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
@@ -163,7 +154,7 @@ RunConfig issue_study_config(const std::string& method) {
 void generate_only_issue_study(benchmark::State& st, const std::string& method) {
   const RunConfig c = issue_study_config(method);
   const auto gen = make_generator(c);
-  for (auto _ : st) generate_pieces_only(*gen, c);
+  for (auto _ : st) generate_granules(*gen, c, true);
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 void in_situ_issue_study(benchmark::State& st, const std::string& method) {

@@ -59,11 +59,10 @@ Reference reference(const std::vector<float>& x, std::int64_t n, std::int64_t ld
   return r;
 }
 
-/// The kernel on `arch`, its outputs in a Reference (counters and lagged sums pre-filled with
-/// garbage: the kernel must overwrite them).
-Reference kernel(CpuArch arch, const std::vector<float>& x, std::int64_t n, std::int64_t ld,
-                 const std::vector<float>& levels, std::int64_t lags) {
-  Reference r;
+/// Kernel arguments writing into r (its counters and lagged sums pre-filled with garbage: the
+/// kernel must overwrite them), for samples at x.
+GroupStatisticsArgs args_into(Reference& r, const std::vector<float>& x, std::int64_t n,
+                              std::int64_t ld, const std::vector<float>& levels, std::int64_t lags) {
   r.up.assign(levels.size() * G, -1);
   r.down.assign(levels.size() * G, -1);
   r.lagged.assign(std::size_t(lags) * G, -1.0);
@@ -78,7 +77,14 @@ Reference kernel(CpuArch arch, const std::vector<float>& x, std::int64_t n, std:
   a.down = r.down.data();
   a.lagged = lags ? r.lagged.data() : nullptr;
   a.lags = lags;
-  group_statistics(arch, a);
+  return a;
+}
+
+/// The kernel on `arch`, its outputs in a Reference.
+Reference kernel(CpuArch arch, const std::vector<float>& x, std::int64_t n, std::int64_t ld,
+                 const std::vector<float>& levels, std::int64_t lags) {
+  Reference r;
+  group_statistics(arch, args_into(r, x, n, ld, levels, lags));
   return r;
 }
 
@@ -162,15 +168,7 @@ TEST(GroupStatistics, RecordInPiecesGivesTheSameBits) {
     for (std::int64_t piece : {256, 512, 1536}) {
       SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " piece " << piece);
       Reference r;
-      r.up.assign(levels.size() * G, -1);
-      r.down.assign(levels.size() * G, -1);
-      GroupStatisticsArgs a;
-      a.ld = ld;
-      a.levels = levels.data();
-      a.n_levels = int(levels.size());
-      a.s1 = r.s1, a.s2 = r.s2, a.s3 = r.s3, a.s4 = r.s4, a.max = r.max, a.min = r.min;
-      a.up = r.up.data();
-      a.down = r.down.data();
+      GroupStatisticsArgs a = args_into(r, x, n, ld, levels, 0);
       for (std::int64_t k0 = 0; k0 < n; k0 += piece) {
         a.base = x.data() + k0 * ld;
         a.n = std::min(piece, n - k0);

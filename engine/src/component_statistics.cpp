@@ -16,6 +16,55 @@ namespace {
 constexpr std::int64_t kGroup = std::int64_t(WelchPsd::block_records);
 static_assert(kGroup == kernels::statistics_group);
 
+/// One group's moments, extremes and crossing counts as the kernel reads and writes them, and
+/// their copies in the records (lanes [0, m)).
+struct GroupOutputs {
+  double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
+  float mx[kGroup] = {}, mn[kGroup] = {};
+  std::vector<std::int32_t> up, down;  // [level][kGroup]
+  explicit GroupOutputs(std::size_t levels) : up(levels * kGroup), down(levels * kGroup) {}
+  kernels::GroupStatisticsArgs args(const float* base, std::int64_t n, std::int64_t ld,
+                                    const std::vector<float>& levels) {
+    kernels::GroupStatisticsArgs a;
+    a.base = base;
+    a.n = n;
+    a.ld = ld;
+    a.levels = levels.data();
+    a.n_levels = int(levels.size());
+    a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4;
+    a.max = mx, a.min = mn;
+    a.up = up.data();
+    a.down = down.data();
+    return a;
+  }
+  void load(const RecordStatistics* records, std::int64_t m) {
+    const std::size_t L = up.size() / kGroup;
+    for (std::int64_t g = 0; g < m; ++g) {
+      const RecordStatistics& o = records[g];
+      s1[g] = o.s1, s2[g] = o.s2, s3[g] = o.s3, s4[g] = o.s4;
+      mx[g] = float(o.max), mn[g] = float(o.min);
+      for (std::size_t i = 0; i < L; ++i) {
+        up[i * kGroup + std::size_t(g)] = std::int32_t(o.up[i]);
+        down[i * kGroup + std::size_t(g)] = std::int32_t(o.down[i]);
+      }
+    }
+  }
+  void store(RecordStatistics* records, std::int64_t m) const {
+    const std::size_t L = up.size() / kGroup;
+    for (std::int64_t g = 0; g < m; ++g) {
+      RecordStatistics& o = records[g];
+      o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
+      o.max = mx[g], o.min = mn[g];
+      o.up.resize(L);
+      o.down.resize(L);
+      for (std::size_t i = 0; i < L; ++i) {
+        o.up[i] = up[i * kGroup + std::size_t(g)];
+        o.down[i] = down[i * kGroup + std::size_t(g)];
+      }
+    }
+  }
+};
+
 }  // namespace
 
 ComponentStatistics::ComponentStatistics(Component c, StatisticsOptions options)
@@ -68,51 +117,22 @@ void ComponentStatistics::compute_record_piece(const float* data, std::int64_t n
   if (n_piece < 1 || n0 % 256 != 0 || (n0 > 0) != (prev != nullptr) || begin % kGroup != 0)
     throw Error(Errc::invalid_input, "analysis", "internal: a record piece off the 256-sample grid");
   const std::vector<float> yc = float_levels();
-  const std::size_t L = yc.size();
-  std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
   const kernels::CpuArch arch = kernels::default_cpu_arch();
+  GroupOutputs o(yc.size());
   for (std::int64_t r0 = begin; r0 < end; r0 += kGroup) {
     const std::int64_t m = std::min(kGroup, end - r0);
-    double s1[kGroup] = {}, s2[kGroup] = {}, s3[kGroup] = {}, s4[kGroup] = {};
-    float mx[kGroup] = {}, mn[kGroup] = {};
-    if (prev)
-      for (std::int64_t g = 0; g < m; ++g) {
-        const RecordStatistics& o = out[r0 + g - begin];
-        s1[g] = o.s1, s2[g] = o.s2, s3[g] = o.s3, s4[g] = o.s4;
-        mx[g] = float(o.max), mn[g] = float(o.min);
-        for (std::size_t i = 0; i < L; ++i) {
-          up[i * kGroup + std::size_t(g)] = std::int32_t(o.up[i]);
-          down[i * kGroup + std::size_t(g)] = std::int32_t(o.down[i]);
-        }
-      }
-    kernels::GroupStatisticsArgs a;
-    a.base = data + r0;
-    a.n = n_piece;
-    a.ld = ld;
-    a.levels = yc.data();
-    a.n_levels = int(L);
-    a.s1 = s1, a.s2 = s2, a.s3 = s3, a.s4 = s4;
-    a.max = mx, a.min = mn;
-    a.up = up.data();
-    a.down = down.data();
+    RecordStatistics* records = out + (r0 - begin);
+    if (prev) o.load(records, m);
+    kernels::GroupStatisticsArgs a = o.args(data + r0, n_piece, ld, yc);
     a.prev = prev ? prev + r0 : nullptr;
     kernels::group_statistics(arch, a);
-    for (std::int64_t g = 0; g < m; ++g) {
-      RecordStatistics& o = out[r0 + g - begin];
-      o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
-      o.max = mx[g], o.min = mn[g];
-      o.up.resize(L);
-      o.down.resize(L);
-      for (std::size_t i = 0; i < L; ++i) {
-        o.up[i] = up[i * kGroup + std::size_t(g)];
-        o.down[i] = down[i * kGroup + std::size_t(g)];
+    o.store(records, m);
+    if (!prev)
+      for (std::int64_t g = 0; g < m; ++g) {
+        records[g].bins.clear();
+        records[g].segments = 0;
+        records[g].acov.clear();
       }
-      if (!prev) {
-        o.bins.clear();
-        o.segments = 0;
-        o.acov.clear();
-      }
-    }
   }
 }
 
@@ -124,13 +144,11 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
   const float* base = data + opt_.skip_samples * ld;
   const std::size_t bins = opt_.welch_segment ? opt_.welch_segment / 2 + 1 : 0;
   const bool do_psd = opt_.welch_segment && std::size_t(n) >= opt_.welch_segment;
-  const std::vector<double>& levels = crossings_.levels();
-  const std::size_t L = levels.size();
   const std::int64_t lags = opt_.max_lag ? std::min<std::int64_t>(std::int64_t(opt_.max_lag), n - 1) + 1 : 0;
   std::vector<double> acc(static_cast<std::size_t>(lags * kGroup));
   std::vector<double> bin_buf(bins * std::size_t(kGroup));
-  std::vector<std::int32_t> up(L * std::size_t(kGroup)), down(L * std::size_t(kGroup));
   const std::vector<float> yc = float_levels();
+  GroupOutputs outs(yc.size());
   // Every accumulator is per realization and runs over the samples in order, in loops over the
   // realizations of a group (contiguous in the SoA layout, so they vectorize): each realization's
   // numbers are the same whatever group, block or thread it is in. The loops run over whole groups
@@ -139,24 +157,13 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
   const kernels::CpuArch arch = kernels::default_cpu_arch();
   for (std::int64_t r0 = begin; r0 < end; r0 += kGroup) {
     const std::int64_t m = std::min(kGroup, end - r0);
-    double s1[kGroup], s2[kGroup], s3[kGroup], s4[kGroup];
-    float mx[kGroup], mn[kGroup];
     auto wants_acov = [&](std::int64_t r) {
       return lags && (opt_.acov_realizations == 0 || first_index + r < opt_.acov_realizations);
     };
     auto wants_psd = [&](std::int64_t r) {
       return opt_.psd_realizations == 0 || first_index + r < opt_.psd_realizations;
     };
-    kernels::GroupStatisticsArgs g;
-    g.base = base + r0;
-    g.n = n;
-    g.ld = ld;
-    g.levels = yc.data();
-    g.n_levels = int(L);
-    g.s1 = s1, g.s2 = s2, g.s3 = s3, g.s4 = s4;
-    g.max = mx, g.min = mn;
-    g.up = up.data();
-    g.down = down.data();
+    kernels::GroupStatisticsArgs g = outs.args(base + r0, n, ld, yc);
     g.lagged = wants_acov(r0) ? acc.data() : nullptr;
     g.lags = lags;
     kernels::group_statistics(arch, g);
@@ -166,16 +173,9 @@ void ComponentStatistics::compute_records(const float* data, std::int64_t n_samp
       std::fill(bin_buf.begin(), bin_buf.begin() + std::ptrdiff_t(bins * std::size_t(m)), 0.0);
       segments = welch_.block_sums(base + r0, std::size_t(n), ld, std::size_t(m), bin_buf.data());
     }
+    outs.store(out + (r0 - begin), m);
     for (std::int64_t g = 0; g < m; ++g) {
       RecordStatistics& o = out[r0 + g - begin];
-      o.s1 = s1[g], o.s2 = s2[g], o.s3 = s3[g], o.s4 = s4[g];
-      o.max = mx[g], o.min = mn[g];
-      o.up.resize(L);
-      o.down.resize(L);
-      for (std::size_t i = 0; i < L; ++i) {
-        o.up[i] = up[i * kGroup + std::size_t(g)];
-        o.down[i] = down[i * kGroup + std::size_t(g)];
-      }
       o.bins.clear();
       o.segments = 0;
       if (group_psd && wants_psd(r0 + g)) {

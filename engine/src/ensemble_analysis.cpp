@@ -354,6 +354,7 @@ struct EnsembleAnalysis::Slot {
   std::int64_t ld = 0;                                 // realizations the slot holds
   std::int64_t prepared = 0;
   std::vector<std::uint8_t> done;  // [channel][realization]: the record is computed (prepare_components)
+  void mark_done(std::size_t channel, std::int64_t begin, std::int64_t count);
 };
 
 EnsembleAnalysis::~EnsembleAnalysis() = default;
@@ -382,6 +383,19 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
   return *free;
 }
 
+EnsembleAnalysis::Slot& EnsembleAnalysis::granule_slot(std::int64_t row, std::int64_t rows,
+                                                       std::int64_t begin, std::int64_t end,
+                                                       std::int64_t n_samples) {
+  if (begin < 0 || end > rows || end <= begin)
+    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
+  return slot_for(row, rows, n_samples);
+}
+
+void EnsembleAnalysis::Slot::mark_done(std::size_t channel, std::int64_t begin, std::int64_t count) {
+  std::fill_n(done.begin() + std::ptrdiff_t(channel * std::size_t(ld) + std::size_t(begin)), count,
+              std::uint8_t{1});
+}
+
 void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::int64_t end,
                                     const BatchView<float>& block) {
   BatchView<float> rows = block;  // realizations [begin, end) of the block, as a granule
@@ -394,9 +408,7 @@ void EnsembleAnalysis::prepare_rows(std::int64_t row, std::int64_t begin, std::i
 void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std::int64_t begin,
                                        std::int64_t end, const BatchView<float>& granule) {
   const std::int64_t m = end - begin;
-  if (begin < 0 || end > rows || m <= 0)
-    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
-  Slot& s = slot_for(row, rows, granule.n_samples);
+  Slot& s = granule_slot(row, rows, begin, end, granule.n_samples);
   std::size_t ch = 0;
   for (Component c : components_) {
     if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
@@ -436,17 +448,14 @@ void EnsembleAnalysis::prepare_components(std::int64_t row, std::int64_t rows, s
                                           std::int64_t end, const BatchView<float>& granule,
                                           const std::vector<Component>& group) {
   const std::int64_t m = end - begin;
-  if (begin < 0 || end > rows || m <= 0)
-    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
-  Slot& s = slot_for(row, rows, granule.n_samples);
+  Slot& s = granule_slot(row, rows, begin, end, granule.n_samples);
   for (std::size_t ch = 0; ch < components_.size(); ++ch) {
     const Component c = components_[ch];
     if (std::find(group.begin(), group.end(), c) == group.end()) continue;
     if (!granule[c]) throw Error(Errc::invalid_input, "analysis", "component missing from the block");
     stats_[ch].compute_records(granule[c], granule.n_samples, granule.ld, 0, m, row + begin,
                                s.records[ch].data() + begin);
-    std::fill_n(s.done.begin() + std::ptrdiff_t(ch * std::size_t(s.ld) + std::size_t(begin)), m,
-                std::uint8_t{1});
+    s.mark_done(ch, begin, m);
   }
 }
 
@@ -463,9 +472,7 @@ void EnsembleAnalysis::prepare_piece(std::int64_t row, std::int64_t rows, std::i
                                      const std::vector<Component>& group, std::int64_t n0,
                                      const BatchView<float>* prev) {
   const std::int64_t m = end - begin;
-  if (begin < 0 || end > rows || m <= 0)
-    throw Error(Errc::invalid_input, "analysis", "granule outside its block");
-  Slot& s = slot_for(row, rows, piece.n_samples);
+  Slot& s = granule_slot(row, rows, begin, end, piece.n_samples);
   for (std::size_t ch = 0; ch < components_.size(); ++ch) {
     const Component c = components_[ch];
     if (std::find(group.begin(), group.end(), c) == group.end()) continue;
@@ -473,9 +480,7 @@ void EnsembleAnalysis::prepare_piece(std::int64_t row, std::int64_t rows, std::i
       throw Error(Errc::invalid_input, "analysis", "component missing from the piece");
     stats_[ch].compute_record_piece(piece[c], piece.n_samples, piece.ld, 0, m, n0,
                                     n0 > 0 ? (*prev)[c] : nullptr, s.records[ch].data() + begin);
-    if (n0 == 0)
-      std::fill_n(s.done.begin() + std::ptrdiff_t(ch * std::size_t(s.ld) + std::size_t(begin)), m,
-                  std::uint8_t{1});
+    if (n0 == 0) s.mark_done(ch, begin, m);
   }
 }
 

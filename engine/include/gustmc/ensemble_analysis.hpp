@@ -177,6 +177,9 @@ class EnsembleAnalysis final : public BlockSink {
   std::vector<float> load_buffer_;
   struct Slot;  // the per-record results of one block in flight (prepare_rows -> write_block)
   Slot& slot_for(std::int64_t row, std::int64_t rows, std::int64_t n_samples);
+  /// slot_for, after checking that realizations [begin, end) lie in the block's rows.
+  Slot& granule_slot(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,
+                     std::int64_t n_samples);
   std::mutex slots_mutex_;
   std::vector<std::unique_ptr<Slot>> slots_;
   std::int64_t realizations_ = 0;
