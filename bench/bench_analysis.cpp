@@ -122,9 +122,10 @@ void in_situ_study(benchmark::State& st, const std::string& method) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
-// The issue's study shape, scaled down in realizations only: records of 10^6 samples (4 x 10^6 ft
-// at 4 ft), 256 realizations, every statistic; the PSD and autocovariance subsets are the first
-// 16 realizations (1/16 of this ensemble; the defaults, 256 and 16, are 1/390 of a 10^5 study).
+// The issue's record length at fewer realizations: 256 records of 10^6 samples (4 x 10^6 ft at
+// 4 ft) of u v w p q r, moments, extremes and crossings. The PSD and autocovariance are off: their
+// default subsets (the first 256 and 16 realizations) are 1/390 of a 10^5 study but would be all
+// of this one (in_situ_issue_study runs the real thing with them).
 constexpr std::int64_t kLongRealizations = 256;
 constexpr double kLongLength = 4.0e6;
 RunConfig long_config(const std::string& method) {
