@@ -231,8 +231,9 @@ std::vector<ChannelModel> channel_models(const RunConfig& config,
     if (!closed_r && !m.autocorrelation) {
       // q and r (MIL-F-8785C's rate spectra) have no closed-form R: the cosine transform of the
       // sampled spectrum by Simpson's rule, 2^13 intervals on [0, band] (>= 16 nodes per period of
-      // cos(l Omega Dx) to lag 1024, a Welch segment); a filter method's fold to |k| = 32 there
-      // (the rest by the tails' mean level: < 1e-4 of Phi_s at the Nyquist frequency).
+      // cos(l Omega Dx) to lag 1024, a Welch segment); a filter method's fold to |k| = 32 there,
+      // the rest by the tails' mean level (test RateAutocorrelationTargetIsTheSampledProcess:
+      // within 1e-5 sigma^2 of the exact discrete process to lag 1000).
       const TabulatedSpectrum t(is_sos(method) ? m.psd : folded_psd(s, dx, 32), band, 1 << 13);
       m.autocorrelation = [t](double xi) { return t.autocorrelation(xi); };
     }
