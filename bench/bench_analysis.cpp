@@ -128,8 +128,8 @@ void in_situ_study(benchmark::State& st, const std::string& method) {
 // of this one (in_situ_issue_study runs the real thing with them).
 constexpr std::int64_t kLongRealizations = 256;
 constexpr double kLongLength = 4.0e6;
-RunConfig long_config(const std::string& method) {
-  RunConfig c = config(method, false, kLongRealizations, kLongLength);
+RunConfig long_config(const std::string& method, bool loads = false) {
+  RunConfig c = config(method, loads, kLongRealizations, kLongLength);
   c.analysis.welch_segment = 0;
   c.analysis.max_lag = 0;
   return c;
@@ -182,8 +182,8 @@ const int issue_study_registered = [] {
   }
   return 1;
 }();
-void in_situ_long(benchmark::State& st, const std::string& method) {
-  const RunConfig c = long_config(method);
+void in_situ_long(benchmark::State& st, const std::string& method, bool loads) {
+  const RunConfig c = long_config(method, loads);
   const auto gen = make_generator(c);
   for (auto _ : st) run_with_analysis(c, *gen);
   std::filesystem::remove(c.output.path);
@@ -302,13 +302,14 @@ BENCHMARK_CAPTURE(generate_only_study, dryden_exact, std::string("dryden-exact")
 BENCHMARK_CAPTURE(in_situ_study, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, sos_rotation_pieces, std::string("sos-rotation"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(in_situ_long, sos_rotation, std::string("sos-rotation"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, sos_rotation, std::string("sos-rotation"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, sos_reinsch_pieces, std::string("sos-reinsch"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(in_situ_long, sos_reinsch, std::string("sos-reinsch"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, sos_reinsch, std::string("sos-reinsch"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, sos_reinsch_loads, std::string("sos-reinsch"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(generate_only_long, dryden_exact_pieces, std::string("dryden-exact"), true)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(in_situ_long, dryden_exact, std::string("dryden-exact"))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(in_situ_long, dryden_exact, std::string("dryden-exact"), false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(statistics_piece, u, Component::u)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(statistics_piece, w, Component::w)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(statistics_piece, p, Component::p)->Unit(benchmark::kMicrosecond);

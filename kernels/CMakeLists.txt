@@ -18,9 +18,11 @@ target_include_directories(gustmc_kernels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(gustmc_kernels PUBLIC xsimd Random123::Random123 OpenMP::OpenMP_CXX)
 
-# The statistics accumulate sums that must not depend on the arch: no FMA contraction there.
+# The statistics accumulate sums that must not depend on the arch, and the loads response must
+# give lti_response's bits: no FMA contraction there.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/group_statistics_arch.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/realization_rows_arch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/lti_group_arch.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 foreach(arch IN LISTS GUSTMC_CPU_ARCHS)
   if(NOT DEFINED GUSTMC_ARCH_FLAGS_${arch})

@@ -107,8 +107,9 @@ TEST(AnalysisRun, DrydenChannelByChannelEqualsAnalyzeOfTheStoredFile) {
 
 // Long records past the PSD and autocovariance subsets go in pieces of 8192 samples (generate_pieces
 // -> prepare_piece, each piece read while in cache): the same statistics, bit for bit, as a run
-// that stores every history and analyses whole granules; a loads model (whose response needs every
-// component at once) or stored rows keep the whole-record path.
+// that stores every history and analyses whole granules, with and without the 747 (its response
+// run piece by piece from the carried state, its 2 s transient skipped inside the first piece);
+// stored rows or stored /loads histories keep the whole-record path.
 TEST(AnalysisRun, LongRecordsInPiecesGiveTheSameStatistics) {
   TempDir dir;
   const std::vector<std::string> common = {"run.length_ft=70000", "loads.model=none",
@@ -131,11 +132,31 @@ TEST(AnalysisRun, LongRecordsInPiecesGiveTheSameStatistics) {
     EXPECT_EQ(a.write.stats.moments[c].sum, b.write.stats.moments[c].sum);
     EXPECT_EQ(a.write.stats.moments[c].sum_squares, b.write.stats.moments[c].sum_squares);
   }
+  const std::vector<std::string> loads = {"run.length_ft=70000", "analysis.psd_realizations=16",
+                                          "analysis.acov_realizations=16", "generator.method=sos-rotation"};
+  auto with_loads = [&](std::vector<std::string> e) {
+    e.insert(e.begin(), loads.begin(), loads.end());
+    return e;
+  };
+  const RunSummary d = run(test::small_analysis_config(dir / "loads_full.h5", 48, with_loads({})));
+  ASSERT_EQ(d.analysis->loads.size(), 2u);  // the 747: delta_nz, pitch_rate
+  EXPECT_EQ(d.write.stats.pieced_realizations, 0);
   const RunSummary c = run(test::small_analysis_config(
-      dir / "loads.h5", 48,
-      {"run.length_ft=70000", "analysis.psd_realizations=16", "analysis.acov_realizations=16",
-       "output.store=statistics", "output.keep_histories=0"}));
-  EXPECT_EQ(c.write.stats.pieced_realizations, 0);
+      dir / "loads.h5", 48, with_loads({"output.store=statistics", "output.keep_histories=0"})));
+  EXPECT_EQ(c.write.stats.pieced_realizations, 32);
+  expect_same(*d.analysis, *c.analysis);
+  const RunSummary e = run(test::small_analysis_config(
+      dir / "loads_kept.h5", 48, with_loads({"output.store=statistics", "output.keep_histories=4"})));
+  EXPECT_EQ(e.write.stats.pieced_realizations, 0);  // /loads histories of the first 4 are stored
+  expect_same(*d.analysis, *e.analysis);
+  // A transient longer than a piece (70 s = 8750 samples): the first piece adds nothing to the
+  // loads records, the second starts them part way.
+  const RunSummary f = run(test::small_analysis_config(dir / "skip_full.h5", 48, with_loads({"loads.skip_s=70"})));
+  const RunSummary g = run(test::small_analysis_config(
+      dir / "skip.h5", 48,
+      with_loads({"loads.skip_s=70", "output.store=statistics", "output.keep_histories=0"})));
+  EXPECT_EQ(g.write.stats.pieced_realizations, 32);
+  expect_same(*f.analysis, *g.analysis);
 }
 
 // q and r have no closed-form autocorrelation; the analysis' target is the cosine transform of

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <complex>
 #include <numbers>
 #include <vector>
@@ -134,3 +135,76 @@ TEST(LinearResponse, ModalFrequencyResponseMatchesLuSolve) {
   for (double w : {0.0, 0.5, 1.0, 10.0})
     EXPECT_NEAR(std::abs(J(0, 0, w)), 1.0 / (1.0 + w * w), 1e-14);
 }
+
+#include <random>
+
+#include "gustmc/kernels/lti_group.hpp"
+
+namespace {
+
+// The register form of the loads response (kernels::lti_group, 16 lanes, 1 ... 8 states) on every
+// arch this CPU runs gives lti_response's bits: outputs and final state, for random models with
+// 1 ... 3 inputs and 3 outputs, two groups of a 32-wide block; 9 states are left to lti_response.
+TEST(LinearResponse, RegisterGroupKernelGivesTheLoopKernelBits) {
+  using namespace gustmc::kernels;
+  std::mt19937 rng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  constexpr std::int64_t ld = 32, n_samples = 300;
+  for (int n = 1; n <= 8; ++n)
+    for (int m = 1; m <= 3; ++m) {
+      const int p = 3;
+      std::vector<double> Phi(std::size_t(n * n)), G0(std::size_t(n * m)), G1(G0.size()),
+          C(std::size_t(p * n)), D(std::size_t(p * m));
+      for (double& v : Phi) v = 0.3 * normal(rng) / n;
+      for (auto* vec : {&G0, &G1, &C, &D})
+        for (double& v : *vec) v = normal(rng);
+      const LtiMatrices s{n, m, p, Phi.data(), G0.data(), G1.data(), C.data(), D.data()};
+      ASSERT_TRUE(lti_group_supported(s));
+      std::vector<std::vector<float>> g(std::size_t(m), std::vector<float>(std::size_t(n_samples * ld)));
+      for (auto& gi : g)
+        for (float& v : gi) v = float(normal(rng));
+      std::vector<const float*> in;
+      for (auto& gi : g) in.push_back(gi.data());
+      auto outputs = [&] {
+        return std::vector<std::vector<float>>(std::size_t(p), std::vector<float>(std::size_t(n_samples * ld)));
+      };
+      auto ref = outputs();
+      std::vector<float*> ref_out;
+      for (auto& o : ref) ref_out.push_back(o.data());
+      std::vector<double> x_ref(std::size_t(n * ld)), next(x_ref.size());
+      for (double& v : x_ref) v = normal(rng);
+      const std::vector<double> x0 = x_ref;
+      lti_response(s, in.data(), ref_out.data(), n_samples, ld, 0, ld, x_ref.data(), next.data());
+      for (CpuArch arch : {CpuArch::sse2, CpuArch::avx2, CpuArch::avx512}) {
+        if (!cpu_arch_available(arch)) continue;
+        SCOPED_TRACE(testing::Message() << "arch " << int(arch) << " n " << n << " m " << m);
+        auto got = outputs();
+        std::vector<double> x = x0;
+        for (std::int64_t q = 0; q < ld; q += 16) {
+          std::vector<const float*> gin;
+          std::vector<float*> gout;
+          for (auto* pin : in) gin.push_back(pin + q);
+          for (auto& o : got) gout.push_back(o.data() + q);
+          LtiGroupArgs a;
+          a.s = &s;
+          a.in = gin.data();
+          a.out = gout.data();
+          a.n_samples = n_samples;
+          a.ld = ld;
+          a.x = x.data() + q;
+          a.x_ld = ld;
+          lti_group(arch, a);
+        }
+        for (int i = 0; i < p; ++i)
+          ASSERT_EQ(0, std::memcmp(got[std::size_t(i)].data(), ref[std::size_t(i)].data(),
+                                   std::size_t(n_samples * ld) * sizeof(float)))
+              << "output " << i;
+        ASSERT_EQ(x, x_ref);
+      }
+    }
+  std::vector<double> big(81);
+  const LtiMatrices nine{9, 1, 1, big.data(), big.data(), big.data(), big.data(), big.data()};
+  EXPECT_FALSE(lti_group_supported(nine));
+}
+
+}  // namespace

@@ -103,8 +103,8 @@ std::vector<float> ComponentStatistics::float_levels() const {
 
 bool ComponentStatistics::streamable(std::int64_t n_samples, std::int64_t first_index,
                                      std::int64_t count) const {
-  if (opt_.skip_samples != 0) return false;
-  const bool psd = opt_.welch_segment && n_samples >= std::int64_t(opt_.welch_segment) &&
+  const bool psd = opt_.welch_segment &&
+                   n_samples - opt_.skip_samples >= std::int64_t(opt_.welch_segment) &&
                    (opt_.psd_realizations == 0 || first_index < opt_.psd_realizations);
   const bool acov = opt_.max_lag && (opt_.acov_realizations == 0 || first_index < opt_.acov_realizations);
   return count > 0 && !psd && !acov;
@@ -114,8 +114,20 @@ void ComponentStatistics::compute_record_piece(const float* data, std::int64_t n
                                                std::int64_t ld, std::int64_t begin, std::int64_t end,
                                                std::int64_t n0, const float* prev,
                                                RecordStatistics* out) const {
-  if (n_piece < 1 || n0 % 256 != 0 || (n0 > 0) != (prev != nullptr) || begin % kGroup != 0)
-    throw Error(Errc::invalid_input, "analysis", "internal: a record piece off the 256-sample grid");
+  // The analysed samples are [skip_samples, n): a piece inside the skipped transient adds
+  // nothing, the piece holding sample skip_samples starts the records.
+  const std::int64_t skip = opt_.skip_samples;
+  if (n_piece < 1 || n0 < 0 || begin % kGroup != 0)
+    throw Error(Errc::invalid_input, "analysis", "internal: a record piece outside its record");
+  if (n0 + n_piece <= skip) return;
+  const std::int64_t from = std::max<std::int64_t>(0, skip - n0);  // first analysed row
+  if (n0 + from > skip) {
+    if (!prev) throw Error(Errc::invalid_input, "analysis", "internal: a record piece without the sample before it");
+  } else {
+    prev = nullptr;
+  }
+  data += from * ld;
+  n_piece -= from;
   const std::vector<float> yc = float_levels();
   const kernels::CpuArch arch = kernels::default_cpu_arch();
   GroupOutputs o(yc.size());

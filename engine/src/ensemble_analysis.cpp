@@ -354,7 +354,7 @@ struct EnsembleAnalysis::Slot {
   std::vector<float> loads;                            // response histories [output][sample][ld]
   std::int64_t ld = 0;                                 // realizations the slot holds
   std::int64_t prepared = 0;
-  std::vector<std::uint8_t> done;  // [channel][realization]: the record is computed (prepare_components)
+  std::vector<std::uint8_t> done;  // [channel][realization]: the record is computed (in pieces or by group)
   void mark_done(std::size_t channel, std::int64_t begin, std::int64_t count);
 };
 
@@ -374,7 +374,7 @@ EnsembleAnalysis::Slot& EnsembleAnalysis::slot_for(std::int64_t row, std::int64_
   free->ld = rows;
   free->records.resize(stats_.size());
   for (auto& r : free->records) r.resize(std::size_t(rows));
-  free->done.assign(components_.size() * std::size_t(rows), 0);
+  free->done.assign(stats_.size() * std::size_t(rows), 0);
   // The block's response histories, where prepare_granule copies them for the /loads sink; not
   // held at all otherwise (10^6-sample records: 8 MB per realization and output).
   if (loads_ && loads_sink_)
@@ -418,7 +418,7 @@ void EnsembleAnalysis::prepare_granule(std::int64_t row, std::int64_t rows, std:
                                  s.records[ch].data() + begin);
     ++ch;
   }
-  if (loads_) {
+  if (loads_ && !s.done[ch * std::size_t(s.ld) + std::size_t(begin)]) {
     // The response of the granule in a buffer of the granule's shape (its statistics read it
     // there); copied into the block-shaped slot only for the /loads histories.
     const int p = loads_->system.n_outputs;
@@ -462,9 +462,11 @@ void EnsembleAnalysis::prepare_components(std::int64_t row, std::int64_t rows, s
 
 bool EnsembleAnalysis::takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
                                     std::int64_t n_samples) const {
-  if (loads_) return false;  // the response needs every component of the granule at once
-  for (std::size_t ch = 0; ch < components_.size(); ++ch)
-    if (!stats_[ch].streamable(n_samples, row + begin, end - begin)) return false;
+  // A loads model in pieces: one gust input (the response of a piece is then run when its
+  // piece arrives) and no /loads histories to hand on.
+  if (loads_ && (loads_->inputs.size() != 1 || loads_sink_)) return false;
+  for (const ComponentStatistics& st : stats_)
+    if (!st.streamable(n_samples, row + begin, end - begin)) return false;
   return true;
 }
 
@@ -481,6 +483,30 @@ void EnsembleAnalysis::prepare_piece(std::int64_t row, std::int64_t rows, std::i
       throw Error(Errc::invalid_input, "analysis", "component missing from the piece");
     stats_[ch].compute_record_piece(piece[c], piece.n_samples, piece.ld, 0, m, n0,
                                     n0 > 0 ? (*prev)[c] : nullptr, s.records[ch].data() + begin);
+    if (n0 == 0) s.mark_done(ch, begin, m);
+  }
+  if (!loads_ || std::find(group.begin(), group.end(), loads_->inputs[0]) == group.end()) return;
+  // The response of this piece, from the state the previous piece left (this thread makes the
+  // granule's pieces in order), and its outputs' statistics; the outputs' last row is kept as
+  // their `prev` for the next piece.
+  const int p = loads_->system.n_outputs;
+  const std::size_t per = std::size_t(piece.n_samples * piece.ld);
+  thread_local std::vector<float> out_buf, out_prev;
+  thread_local std::vector<double> state;
+  if (out_buf.size() < per * std::size_t(p)) out_buf.resize(per * std::size_t(p));
+  out_prev.resize(std::size_t(p * piece.ld));
+  if (n0 == 0) state.assign(std::size_t(loads_->system.n_states * piece.ld), 0.0);
+  std::vector<float*> outs;
+  for (int i = 0; i < p; ++i) outs.push_back(out_buf.data() + std::size_t(i) * per);
+  run_loads_response_piece(*loads_, piece, n0 > 0 ? prev : nullptr, 0, m, outs.data(), state.data());
+  const std::size_t first_load = components_.size();
+  for (int i = 0; i < p; ++i) {
+    const std::size_t ch = first_load + std::size_t(i);
+    float* last = out_prev.data() + std::size_t(i * piece.ld);
+    stats_[ch].compute_record_piece(outs[std::size_t(i)], piece.n_samples, piece.ld, 0, m, n0,
+                                    n0 > 0 ? last : nullptr, s.records[ch].data() + begin);
+    std::copy(outs[std::size_t(i)] + (piece.n_samples - 1) * piece.ld,
+              outs[std::size_t(i)] + piece.n_samples * piece.ld, last);
     if (n0 == 0) s.mark_done(ch, begin, m);
   }
 }

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "gustmc/error.hpp"
+#include "gustmc/kernels/cpu_arch.hpp"
+#include "gustmc/kernels/lti_group.hpp"
 #include "gustmc/kernels/lti_kernel.hpp"
 #include "gustmc/rigid_aircraft.hpp"
 
@@ -151,6 +153,37 @@ std::vector<Attribute> LoadsModel::attributes() const {
           {"design_rate_per_hour", design_rate_per_hour}};
 }
 
+namespace {
+
+/// lti_response over realizations [r0, r1), in 16-lane groups with the state in registers
+/// (kernels::lti_group, the same bits) where the model fits and r0 is group-aligned.
+void lti_range(const kernels::LtiMatrices& mats, const float* const* in, float* const* out,
+               std::int64_t n_samples, std::int64_t ld, std::int64_t r0, std::int64_t r1, double* x,
+               double* next) {
+  if (!kernels::lti_group_supported(mats) || r0 % 16 != 0) {
+    kernels::lti_response(mats, in, out, n_samples, ld, r0, r1, x, next);
+    return;
+  }
+  const kernels::CpuArch arch = kernels::default_cpu_arch();
+  std::vector<const float*> gin(std::size_t(mats.m));
+  std::vector<float*> gout(std::size_t(mats.p));
+  for (std::int64_t q = r0; q < r1; q += 16) {
+    for (int j = 0; j < mats.m; ++j) gin[std::size_t(j)] = in[j] + q;
+    for (int i = 0; i < mats.p; ++i) gout[std::size_t(i)] = out[i] + q;
+    kernels::LtiGroupArgs a;
+    a.s = &mats;
+    a.in = gin.data();
+    a.out = gout.data();
+    a.n_samples = n_samples;
+    a.ld = ld;
+    a.x = x + q;
+    a.x_ld = ld;
+    kernels::lti_group(arch, a);
+  }
+}
+
+}  // namespace
+
 void run_loads_response_range(const LoadsModel& model, const BatchView<float>& gusts,
                               std::int64_t r0, std::int64_t r1, float* const* out) {
   const DiscreteStateSpace& d = model.discrete;
@@ -164,7 +197,40 @@ void run_loads_response_range(const LoadsModel& model, const BatchView<float>& g
   // state and scratch rows of ld doubles (the kernel's layout); only [r0, r1) is touched
   const std::int64_t ld = gusts.ld;
   std::vector<double> x(static_cast<std::size_t>(d.n_states * ld), 0.0), next(x.size());
-  kernels::lti_response(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x.data(), next.data());
+  lti_range(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x.data(), next.data());
+}
+
+void run_loads_response_piece(const LoadsModel& model, const BatchView<float>& gusts,
+                              const BatchView<float>* prev, std::int64_t r0, std::int64_t r1,
+                              float* const* out, double* x) {
+  const DiscreteStateSpace& d = model.discrete;
+  const kernels::LtiMatrices mats{d.n_states,      d.n_inputs,  d.n_outputs, d.Phi.data(),
+                                  d.Gamma0.data(), d.Gamma1.data(), d.C.data(), d.D.data()};
+  const std::int64_t ld = gusts.ld;
+  std::vector<const float*> in;
+  for (Component g : model.inputs) {
+    if (!gusts[g] || (prev && !(*prev)[g]))
+      throw Error(Errc::invalid_input, "loads.inputs", "gust input not generated");
+    in.push_back(gusts[g]);
+  }
+  std::vector<double> next(static_cast<std::size_t>(d.n_states * ld));
+  if (prev) {
+    // The step x_{n0-1} -> x_{n0} needs g_{n0-1} and g_{n0} (first-order hold): a two-sample run
+    // of the same kernel over [sample n0 - 1, sample n0] (its outputs dropped).
+    std::vector<float> pair(static_cast<std::size_t>(2 * ld * d.n_inputs)),
+        dropped(static_cast<std::size_t>(2 * ld * d.n_outputs));
+    std::vector<const float*> in2;
+    std::vector<float*> out2;
+    for (int j = 0; j < d.n_inputs; ++j) {
+      float* p = pair.data() + std::size_t(2 * ld * j);
+      std::copy((*prev)[model.inputs[std::size_t(j)]], (*prev)[model.inputs[std::size_t(j)]] + ld, p);
+      std::copy(in[std::size_t(j)], in[std::size_t(j)] + ld, p + ld);
+      in2.push_back(p);
+    }
+    for (int i = 0; i < d.n_outputs; ++i) out2.push_back(dropped.data() + std::size_t(2 * ld * i));
+    lti_range(mats, in2.data(), out2.data(), 2, ld, r0, r1, x, next.data());
+  }
+  lti_range(mats, in.data(), out, gusts.n_samples, ld, r0, r1, x, next.data());
 }
 
 void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, std::int64_t count,

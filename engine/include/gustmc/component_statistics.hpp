@@ -54,14 +54,13 @@ class ComponentStatistics {
                        RecordStatistics* out) const;
   void add_records(const RecordStatistics* records, std::int64_t count, std::int64_t n_samples);
   /// Whether records [first_index, first_index + count) of n_samples samples can be computed in
-  /// pieces (compute_record_piece): none of them gets a Welch periodogram or an autocovariance,
-  /// and no samples are skipped.
+  /// pieces (compute_record_piece): none of them gets a Welch periodogram or an autocovariance.
   bool streamable(std::int64_t n_samples, std::int64_t first_index, std::int64_t count) const;
   /// Samples [n0, n0 + n_piece) of records [begin, end) (the lanes of `data`, as compute_records),
-  /// n0 a multiple of 256: n0 == 0 starts the records in out, a later piece adds to them, `prev`
-  /// being the previous piece's last sample row (same lanes). The moments, extremes and crossings
-  /// are compute_records' bits once every piece went in order (only for streamable() records:
-  /// their bins and acov stay empty).
+  /// a record's pieces in order: the piece holding its first analysed sample (skip_samples)
+  /// starts the records in out (pieces before it add nothing), later pieces add to them, `prev`
+  /// being sample n0 - 1 (same lanes). The moments, extremes and crossings are compute_records'
+  /// bits once every piece went in (only for streamable() records: bins and acov stay empty).
   void compute_record_piece(const float* data, std::int64_t n_piece, std::int64_t ld,
                             std::int64_t begin, std::int64_t end, std::int64_t n0,
                             const float* prev, RecordStatistics* out) const;

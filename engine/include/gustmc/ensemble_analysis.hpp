@@ -141,8 +141,9 @@ class EnsembleAnalysis final : public BlockSink {
   void prepare_components(std::int64_t row, std::int64_t rows, std::int64_t begin,
                           std::int64_t end, const BatchView<float>& granule,
                           const std::vector<Component>& group) override;
-  /// Records the statistics take in pieces: no loads model, and none of the records gets a
-  /// Welch periodogram or an autocovariance (past psd_realizations and acov_realizations).
+  /// Records the statistics take in pieces: none of them gets a Welch periodogram or an
+  /// autocovariance (past psd_realizations and acov_realizations), and a loads model has one gust
+  /// input (its response runs piece by piece, the state carried) and no /loads histories.
   bool takes_pieces(std::int64_t row, std::int64_t begin, std::int64_t end,
                     std::int64_t n_samples) const override;
   void prepare_piece(std::int64_t row, std::int64_t rows, std::int64_t begin, std::int64_t end,

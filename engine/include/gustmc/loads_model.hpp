@@ -44,5 +44,13 @@ void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, 
 /// The same for realizations [r0, r1) only, on the calling thread.
 void run_loads_response_range(const LoadsModel& model, const BatchView<float>& gusts,
                               std::int64_t r0, std::int64_t r1, float* const* out);
+/// The response in pieces: samples [n0, n0 + gusts.n_samples) of realizations [r0, r1) (rows of
+/// `gusts` and `out` relative to n0). `x` holds the state (n_states x gusts.ld doubles): zero (at
+/// rest) for the piece at n0 = 0, as the previous piece left it for a later one, `prev` then
+/// holding each input's sample n0 - 1 (row 0, same ld). The bits of run_loads_response_range over
+/// the whole record.
+void run_loads_response_piece(const LoadsModel& model, const BatchView<float>& gusts,
+                              const BatchView<float>* prev, std::int64_t r0, std::int64_t r1,
+                              float* const* out, double* x);
 
 }  // namespace gustmc

@@ -8,21 +8,11 @@
 #include <vector>
 #include <xsimd/xsimd.hpp>
 
+#include "gustmc/kernels/float_widening.hpp"
 #include "gustmc/kernels/group_statistics.hpp"
 
 namespace gustmc::kernels {
 namespace group_detail {
-
-/// D::size floats at p widened to doubles (exact).
-template <class Arch>
-inline xsimd::batch<double, Arch> load_widened(const float* p) {
-  if constexpr (std::is_base_of_v<xsimd::avx512f, Arch>)
-    return _mm512_maskz_cvtps_pd(0xFF, _mm256_loadu_ps(p));  // maskz: no GCC 12 -Wmaybe-uninitialized
-  else if constexpr (std::is_base_of_v<xsimd::avx, Arch>)
-    return _mm256_cvtps_pd(_mm_loadu_ps(p));
-  else
-    return _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p))));
-}
 
 /// The per-lane sums of x, x^2, x^3, x^4 (double: v = x, v2 = v v, s3 += v2 v, s4 += v2 v2, in
 /// sample order) and the extremes of 16 lanes, in registers. Written with xsimd: GCC 12 leaves
