@@ -9,6 +9,7 @@
 #include <boost/math/special_functions/gamma.hpp>
 #include <boost/math/special_functions/owens_t.hpp>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <memory>
 #include <numbers>
@@ -122,6 +123,8 @@ struct TabulatedSpectrum {
   int N = 0;
   TabulatedSpectrum(const std::function<double(double)>& phi, double band, int n) : h(band / n), N(n) {
     auto t = std::make_shared<std::vector<double>>(std::size_t(n) + 1);
+    // Independent nodes (a loads output's are each a complex solve): on every core, before the run.
+#pragma omp parallel for schedule(static) if (n >= 8192)
     for (int k = 0; k <= n; ++k) (*t)[std::size_t(k)] = phi(h * k);
     table = std::move(t);
   }
@@ -766,14 +769,32 @@ AnalysisResults EnsembleAnalysis::results() const {
       gusts.push_back({int(j), ComponentSpectrum::make(loads_->inputs[j], config_.parameters)});
     const double sigma_w = config_.parameters.sigma_w_fps;
     const double rate = loads_->design_rate_per_hour;
-    for (const ChannelResult& ch : res.channels) {
-      if (!ch.model.is_load) continue;
-      int out = 0;
-      while (sys.output_names[std::size_t(out)] != ch.model.name) ++out;
+    // The PSD method's integrals of every output at once (each a few hundred thousand |H|^2 Phi
+    // evaluations; the cores are idle after the run).
+    std::vector<const ChannelResult*> load_channels;
+    for (const ChannelResult& ch : res.channels)
+      if (ch.model.is_load) load_channels.push_back(&ch);
+    std::vector<PsdResponse> psd(load_channels.size());
+    std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < load_channels.size(); ++k) {
+      try {
+        const ChannelResult& ch = *load_channels[k];
+        int out = 0;
+        while (sys.output_names[std::size_t(out)] != ch.model.name) ++out;
+        psd[k] = psd_response(sys, out, gusts, V, ch.model.band_rad_per_ft * V, sigma_w);
+      } catch (...) {
+#pragma omp critical(gustmc_psd_response)
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    for (std::size_t k = 0; k < load_channels.size(); ++k) {
+      const ChannelResult& ch = *load_channels[k];
       LoadComparison lc;
       lc.output = ch.model.name;
       lc.unit = ch.model.unit;
-      const PsdResponse p = psd_response(sys, out, gusts, V, ch.model.band_rad_per_ft * V, sigma_w);
+      const PsdResponse& p = psd[k];
       lc.psd_sigma = p.sigma_y;
       lc.psd_a_bar = p.a_bar;
       lc.psd_n0_per_s = p.n0_per_s;
