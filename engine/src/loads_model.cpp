@@ -156,11 +156,12 @@ std::vector<Attribute> LoadsModel::attributes() const {
 namespace {
 
 /// lti_response over realizations [r0, r1), in 16-lane groups with the state in registers
-/// (kernels::lti_group, the same bits) where the model fits and r0 is group-aligned.
+/// (kernels::lti_group, the same bits) where the model fits and the rows hold whole groups (r0
+/// and ld multiples of 16: the lanes up to r1 rounded up are padding of the block, written too).
 void lti_range(const kernels::LtiMatrices& mats, const float* const* in, float* const* out,
                std::int64_t n_samples, std::int64_t ld, std::int64_t r0, std::int64_t r1, double* x,
                double* next) {
-  if (!kernels::lti_group_supported(mats) || r0 % 16 != 0) {
+  if (!kernels::lti_group_supported(mats) || r0 % 16 != 0 || ld % 16 != 0) {
     kernels::lti_response(mats, in, out, n_samples, ld, r0, r1, x, next);
     return;
   }

@@ -39,6 +39,8 @@ std::optional<LoadsModel> make_loads_model(const RunConfig& config);
 /// Response histories of one block: `gusts` as generated ([sample][ld], realizations fastest),
 /// `out[i]` output i in the same layout (ld of `gusts`). Every realization starts from rest;
 /// OpenMP across groups of realizations, each realization's arithmetic independent of the split.
+/// With ld a multiple of 16 the lanes up to count rounded up to 16 are computed and written too
+/// (a block's padding), in SIMD groups of 16.
 void run_loads_response(const LoadsModel& model, const BatchView<float>& gusts, std::int64_t count,
                         float* const* out);
 /// The same for realizations [r0, r1) only, on the calling thread.
