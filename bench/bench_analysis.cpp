@@ -82,12 +82,17 @@ void generate_only(benchmark::State& st, const std::string& method) {
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
 }
 
-void in_situ(benchmark::State& st, const std::string& method, bool loads) {
-  const RunConfig c = config(method, loads);
+// The whole `gustmc run` of c (output.store = statistics) per iteration.
+void time_in_situ(benchmark::State& st, const RunConfig& c) {
   const auto gen = make_generator(c);
   for (auto _ : st) run_with_analysis(c, *gen);
   std::filesystem::remove(c.output.path);
   st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+}
+
+void in_situ(benchmark::State& st, const std::string& method, bool loads) {
+  const RunConfig c = config(method, loads);
+  time_in_situ(st, c);
 }
 
 // The exceedance study of the issue (10^5 realizations x 10^6 samples): moments, crossings and
@@ -96,10 +101,7 @@ void in_situ_exceedance(benchmark::State& st, const std::string& method) {
   RunConfig c = config(method, false);
   c.analysis.welch_segment = 0;
   c.analysis.max_lag = 0;
-  const auto gen = make_generator(c);
-  for (auto _ : st) run_with_analysis(c, *gen);
-  std::filesystem::remove(c.output.path);
-  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+  time_in_situ(st, c);
 }
 
 // A study-sized ensemble (4096 realizations x 12,500 samples x u v w p q r), where the set-up and
@@ -116,10 +118,7 @@ void generate_only_study(benchmark::State& st, const std::string& method) {
 }
 void in_situ_study(benchmark::State& st, const std::string& method) {
   const RunConfig c = config(method, false, kStudyRealizations, kStudyLength);
-  const auto gen = make_generator(c);
-  for (auto _ : st) run_with_analysis(c, *gen);
-  std::filesystem::remove(c.output.path);
-  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+  time_in_situ(st, c);
 }
 
 // The issue's record length at fewer realizations: 256 records of 10^6 samples (4 x 10^6 ft at
@@ -184,10 +183,7 @@ const int issue_study_registered = [] {
 }();
 void in_situ_long(benchmark::State& st, const std::string& method, bool loads) {
   const RunConfig c = long_config(method, loads);
-  const auto gen = make_generator(c);
-  for (auto _ : st) run_with_analysis(c, *gen);
-  std::filesystem::remove(c.output.path);
-  st.SetItemsProcessed(st.iterations() * std::int64_t(samples(c)));
+  time_in_situ(st, c);
 }
 
 // The statistics' arithmetic alone: one piece of 16 realizations x 8192 samples of component c
