@@ -97,14 +97,18 @@ std::string DrydenEnsemble::backend() const {
   return b.append(kernels::cpu_arch_name(arch_));
 }
 
-void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int64_t count,
-                              const BatchView<float>& out) const {
+std::int64_t DrydenEnsemble::checked_columns(std::int64_t count, const BatchView<float>& out,
+                                             std::int64_t rows) const {
   require(count >= 0, "generate.count", static_cast<double>(count), "[0, inf)");
   const std::int64_t padded = (count + lanes_ - 1) / lanes_ * lanes_;
   require(out.ld >= padded && out.ld % lanes_ == 0, "generate.ld", static_cast<double>(out.ld),
           std::string(">= count rounded up to ").append(std::to_string(lanes_)).append(" and a multiple of it"));
-  require(out.n_samples >= n_samples_, "generate.n_samples", static_cast<double>(out.n_samples),
-          std::string(">= ").append(std::to_string(n_samples_)));
+  require(out.n_samples >= rows, "generate.n_samples", static_cast<double>(out.n_samples),
+          std::string(">= ").append(std::to_string(rows)));
+  return padded;
+}
+
+std::vector<char> DrydenEnsemble::channels_to_run(const BatchView<float>& out) const {
   // A channel is run when it has a buffer for all of its outputs, skipped when it has none.
   std::vector<char> run(channels_.size());
   bool any = false;
@@ -124,6 +128,13 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
     throw Error(Errc::invalid_input, "generate.out",
                 "no buffer for any requested component (" + std::to_string(model_.components.size()) +
                     " requested)");
+  return run;
+}
+
+void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                              const BatchView<float>& out) const {
+  const std::int64_t padded = checked_columns(count, out, n_samples_);
+  const std::vector<char> run = channels_to_run(out);
   // Blocks of 4 vectors (the kernel's groups in flight) are the unit of work per thread.
   const std::int64_t block = 4 * static_cast<std::int64_t>(lanes_);
   const std::int64_t blocks = (padded + block - 1) / block;
@@ -145,22 +156,18 @@ void DrydenEnsemble::generate(std::uint64_t seed, std::uint64_t first, std::int6
 void DrydenEnsemble::generate_pieces(std::uint64_t seed, std::uint64_t first, std::int64_t count,
                                      const BatchView<float>& out, std::int64_t piece,
                                      const PieceDone& done) const {
-  require(count >= 0, "generate.count", static_cast<double>(count), "[0, inf)");
   require(piece > 0 && piece % 256 == 0, "piece", static_cast<double>(piece),
           "positive multiples of 256 samples");
-  const std::int64_t padded = (count + lanes_ - 1) / lanes_ * lanes_;
-  require(out.ld >= padded && out.ld % lanes_ == 0, "generate.ld", static_cast<double>(out.ld),
-          std::string(">= count rounded up to ").append(std::to_string(lanes_)).append(" and a multiple of it"));
-  require(out.n_samples >= std::min(piece, n_samples_), "generate.n_samples",
-          static_cast<double>(out.n_samples), std::string(">= the piece, ").append(std::to_string(piece)));
+  const std::int64_t padded = checked_columns(count, out, std::min(piece, n_samples_));
+  const std::vector<char> run = channels_to_run(out);
   if (count == 0) return;
   std::vector<float> state;
   for (std::size_t c = 0; c < channels_.size(); ++c) {
+    if (!run[c]) continue;
     const DrydenChannelPlan& ch = channels_[c];
     std::vector<Component> group;
-    if (ch.store_main && out[ch.main]) group.push_back(ch.main);
-    if (ch.has_rate && out[ch.rate]) group.push_back(ch.rate);
-    if (group.empty()) continue;
+    if (ch.store_main) group.push_back(ch.main);
+    if (ch.has_rate) group.push_back(ch.rate);
     const std::int64_t lag = ch.rate_by_difference ? ch.delay.samples : 0;
     state.assign(std::size_t(padded / lanes_ * (coeffs_[c].states + lag) * lanes_), 0.0f);
     for (std::int64_t n0 = 0; n0 < n_samples_; n0 += piece) {

@@ -72,6 +72,10 @@ class DrydenEnsemble : public EnsembleGenerator {
   const DrydenModel& model() const noexcept { return model_; }
 
  private:
+  /// Checks count, ld and rows of `out`; the count padded to whole lane vectors.
+  std::int64_t checked_columns(std::int64_t count, const BatchView<float>& out, std::int64_t rows) const;
+  /// Per channel: whether `out` requests it (all its outputs have buffers; half a channel throws).
+  std::vector<char> channels_to_run(const BatchView<float>& out) const;
   DrydenModel model_;
   double dx_ft_ = 0;
   std::int64_t n_samples_ = 0;
