@@ -17,6 +17,7 @@ option(GUSTMC_CUDA "Build the CUDA backend (auto-on when nvcc is found; no GPU n
 option(GUSTMC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(GUSTMC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(GUSTMC_BUILD_EXAMPLES "Build the examples (also run as tests)" ${PROJECT_IS_TOP_LEVEL})
+option(GUSTMC_PYTHON "Build the Python module gustmc._gustmc (nanobind; pip install . turns it on)" OFF)
 option(GUSTMC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 set(GUSTMC_CPU_ARCHS "sse2;avx2;avx512" CACHE STRING
     "x86-64 kernel architectures compiled side by side and chosen at run time (sse2 is the baseline)")
@@ -77,10 +78,14 @@ endif()
 if(GUSTMC_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+if(GUSTMC_PYTHON)
+  add_subdirectory(python)
+endif()
 
 include(GustmcInstall)
 
 message(STATUS "gustmc ${PROJECT_VERSION} (${GUSTMC_GIT_COMMIT}): build type ${CMAKE_BUILD_TYPE}, "
                "CPU archs [${GUSTMC_CPU_ARCHS}], CUDA ${GUSTMC_CUDA} (archs "
                "${CMAKE_CUDA_ARCHITECTURES}), tests ${GUSTMC_BUILD_TESTS}, "
-               "benchmarks ${GUSTMC_BUILD_BENCHMARKS}, examples ${GUSTMC_BUILD_EXAMPLES}")
+               "benchmarks ${GUSTMC_BUILD_BENCHMARKS}, examples ${GUSTMC_BUILD_EXAMPLES}, "
+               "python ${GUSTMC_PYTHON}")
