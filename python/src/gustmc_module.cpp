@@ -263,6 +263,12 @@ struct PlanCore {
     c.seed = seed;
     c.first_realization = first;
     c.realizations = count;
+    // As `gustmc run --set run.seed=S --realizations A:B` records them among the inputs.
+    for (Attribute& a : c.inputs) {
+      if (a.name == "run.seed") a.value = static_cast<std::int64_t>(seed);
+      if (a.name == "run.first_realization") a.value = static_cast<std::int64_t>(first);
+      if (a.name == "run.realizations") a.value = count;
+    }
     nb::dict d;
     std::vector<Attribute> root = ensemble_provenance_attributes(c, *generator, count);
     for (const Attribute& a : ensemble_input_attributes(c)) root.push_back(a);
