@@ -362,7 +362,7 @@ def analyze(path: Union[str, "os.PathLike[str]"], /, block_realizations: int = 0
 
     Returns plain data and NumPy arrays: ``channels[name]`` with sigma_hat (and its 95 % interval),
     the Welch PSD (``omega_rad_per_ft``, ``psd_hat``, ``psd_target``, ``psd_expected``), the
-    autocovariance, exceedance ``levels`` with up-crossing rates N(y) ``rate_up_per_ft``,
+    autocovariance, exceedance levels ``level`` [unit] with up-crossing rates N(y) ``rate_up_per_ft``,
     ``rate_up_per_s``, ``rate_up_per_hour`` beside Rice (``rate_rice_per_*``), the sampled-Gaussian
     and SoS predictions; ``loads``: the PSD method of CS-25.341(b) beside Monte Carlo per output
     (a table: one dict per output); ``table``: the CLI's printed table."""

@@ -418,9 +418,11 @@ nb::dict channel_dict(const ChannelResult& c) {
   d["lag_ft"] = numpy_copy(c.lag_ft);
   d["acov_hat"] = numpy_copy(c.acov_hat);
   d["acov_target"] = numpy_copy(c.acov_target);
-  d["levels"] = numpy_copy(c.levels);
+  d["level"] = numpy_copy(c.levels);
   d["up"] = numpy_copy(c.up);
   d["down"] = numpy_copy(c.down);
+  d["up_count_se"] = numpy_copy(c.up_count_se);
+  d["down_count_se"] = numpy_copy(c.down_count_se);
   d["intervals"] = c.intervals;
   d["rate_up_per_ft"] = numpy_copy(c.rate_up_per_ft);
   d["rate_down_per_ft"] = numpy_copy(c.rate_down_per_ft);
@@ -429,6 +431,11 @@ nb::dict channel_dict(const ChannelResult& c) {
   d["rate_rice_per_ft"] = numpy_copy(c.rate_rice_per_ft);
   d["rate_discrete_per_ft"] = numpy_copy(c.rate_discrete_per_ft);
   d["rate_sos_per_ft"] = numpy_copy(c.rate_sos_per_ft);
+  d["sos_rate_error"] = numpy_copy(c.sos_rate_error);
+  d["sos_derivative_ratio"] = c.sos_derivative_ratio;
+  d["sos_amplitude"] = c.model.sos_amplitude;
+  d["band_rad_per_ft"] = c.model.band_rad_per_ft;
+  d["rho1"] = c.model.rho1;
   d["record_max"] = numpy_copy(c.record_max);
   d["record_min"] = numpy_copy(c.record_min);
   d["p_exceed_hat"] = numpy_copy(c.p_exceed_hat);
