@@ -4,7 +4,7 @@ set -euo pipefail
 pkgs=(cmake g++ make git pkg-config
       libxsimd-dev librandom123-dev libhdf5-dev hdf5-tools libeigen3-dev libboost-dev
       libcli11-dev libtomlplusplus-dev libgtest-dev libbenchmark-dev libfftw3-dev
-      python3 python3-numpy python3-h5py python3-matplotlib)
+      python3 python3-numpy python3-h5py python3-matplotlib python3-venv python3-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
