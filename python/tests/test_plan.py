@@ -114,6 +114,9 @@ def test_attributes_are_the_files(cli, tmp_path, toml, name):
             for key, value in expected.items():
                 if key == "output.path":  # the file's own name: a plan writes none
                     continue
+                if key == "git_commit":  # each build records the commit it was configured at
+                    assert value == gustmc._gustmc.git_commit
+                    continue
                 # Long vectors are datasets of the group in the file (docs/file-format.md).
                 got = stored[key] if key in stored else f[path.rstrip("/") + "/" + key][...]
                 if isinstance(got, bytes):
