@@ -27,7 +27,7 @@ else()
   # An importable package in the build tree: the module beside a copy of python/gustmc/.
   set(_pkg ${PROJECT_BINARY_DIR}/python/gustmc)
   set_target_properties(_gustmc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${_pkg})
-  add_custom_command(TARGET _gustmc POST_BUILD
-                     COMMAND ${CMAKE_COMMAND} -E copy_directory
-                             ${CMAKE_CURRENT_SOURCE_DIR}/gustmc ${_pkg})
+  add_custom_target(gustmc_python_package ALL
+                    COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/gustmc ${_pkg}
+                    DEPENDS _gustmc COMMENT "gustmc Python package in ${_pkg}")
 endif()

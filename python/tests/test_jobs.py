@@ -102,3 +102,18 @@ def test_help_shows_parameters_and_units():
     assert "altitude_ft" in (gustmc.Plan.__doc__ or "")
     assert any(k[0] == "turbulence.altitude_ft" and "[ft]" in k[3] for k in gustmc.config_keys())
     assert "[turbulence]" in gustmc.default_config()
+
+
+def test_stubs_match_the_module():
+    import ast
+    import pathlib
+    stub = pathlib.Path(gustmc.__file__).with_name("_gustmc.pyi")
+    tree = ast.parse(stub.read_text())
+    top = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    public = {n for n in dir(gustmc._gustmc) if not n.startswith("_") and callable(getattr(gustmc._gustmc, n))}
+    assert top == public, top ^ public
+    for cls in (n for n in tree.body if isinstance(n, ast.ClassDef)):
+        members = {f.name for f in cls.body if isinstance(f, ast.FunctionDef) and not f.name.startswith("_")}
+        real = {m for m in dir(getattr(gustmc._gustmc, cls.name)) if not m.startswith("_")}
+        assert members == real, (cls.name, members ^ real)
+    assert pathlib.Path(gustmc.__file__).with_name("py.typed").exists()

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Python's Plan.generate against the same C++ call, in one run: 256 realizations x 25,000 samples
+x 6 components (von Karman, sos-reinsch, the default job's grid), into new NumPy-owned arrays and
+into caller-provided ones (out=). The C++ side is generate_rows timed in C++ (PlanCore.cpp_seconds)
+into buffers allocated as generate() allocates them (fresh) or reused (as out=). Calls alternate;
+the medians' ratio is printed with the CPU model.
+
+    python3 bench/python_generate.py [--repeats 15] [--realizations 256] [--method sos-reinsch]
+"""
+import argparse
+import os
+import platform
+import statistics
+import time
+
+import numpy as np
+
+import gustmc
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=15)
+    ap.add_argument("--realizations", type=int, default=256)
+    ap.add_argument("--method", default="sos-reinsch")
+    a = ap.parse_args()
+    plan = gustmc.Plan(method=a.method, components="uvwpqr", dx_ft=4, length_ft=1e5)
+    n = a.realizations
+    core = plan._core
+    out = {c: np.empty((n, plan.samples), np.float32) for c in plan.components}
+    plan.generate(seed=1, realizations=n, out=out)          # warm-up: pages, plans, threads
+    core.cpp_seconds(1, 0, n, 1, False)
+    py_new, cpp_new, py_out, cpp_out = [], [], [], []
+    for i in range(a.repeats):
+        t0 = time.perf_counter()
+        h = plan.generate(seed=1 + i, realizations=n)
+        py_new.append(time.perf_counter() - t0)
+        del h
+        cpp_new += core.cpp_seconds(1 + i, 0, n, 1, True)
+        t0 = time.perf_counter()
+        plan.generate(seed=1 + i, realizations=n, out=out)
+        py_out.append(time.perf_counter() - t0)
+        cpp_out += core.cpp_seconds(1 + i, 0, n, 1, False)
+    print("cpu: %s; %d cores (OMP_NUM_THREADS=%s); backend %s; gustmc %s" % (
+        cpu_model(), os.cpu_count(), os.environ.get("OMP_NUM_THREADS", "unset"), plan.backend,
+        gustmc.__version__))
+    print("job: %s, %d realizations x %d samples x %d components (%.1f MB), %d repeats, medians" % (
+        plan.method, n, plan.samples, len(plan.components),
+        n * plan.samples * len(plan.components) * 4 / 1e6, a.repeats))
+    for name, p, c in (("new arrays", py_new, cpp_new), ("out=", py_out, cpp_out)):
+        mp, mc = statistics.median(p), statistics.median(c)
+        print("  %-10s  Python / C++ = %.3f  (spread of the ratio over repeats: %.3f ... %.3f)" % (
+            name, mp / mc, min(x / y for x, y in zip(p, c)), max(x / y for x, y in zip(p, c))))
+
+
+if __name__ == "__main__":
+    main()
