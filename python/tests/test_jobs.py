@@ -117,3 +117,15 @@ def test_stubs_match_the_module():
         real = {m for m in dir(getattr(gustmc._gustmc, cls.name)) if not m.startswith("_")}
         assert members == real, (cls.name, members ^ real)
     assert pathlib.Path(gustmc.__file__).with_name("py.typed").exists()
+
+
+def test_readme_snippet_runs(tmp_path, monkeypatch):
+    import pathlib
+    import re
+    readme = (pathlib.Path(__file__).resolve().parents[2] / "README.md").read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "gustmc.Plan" in b)
+    gustmc.run(output=tmp_path / "study.h5", components="uvw", realizations=8, length_ft=40000)
+    monkeypatch.chdir(tmp_path)
+    env = {}
+    exec(compile(block, "README.md", "exec"), env)
+    assert env["h"]["w"].shape == (256, 25000) and env["a"]["output"] == "delta_nz"
