@@ -3,7 +3,7 @@
 x 6 components (von Karman, sos-reinsch, the default job's grid), into new NumPy-owned arrays and
 into caller-provided ones (out=). The C++ side is generate_rows timed in C++ (PlanCore.cpp_seconds)
 into buffers allocated as generate() allocates them (fresh) or reused (as out=). Calls alternate;
-the medians' ratio is printed with the CPU model.
+the ratios of the medians and of the fastest calls are printed with the CPU model.
 
     python3 bench/python_generate.py [--repeats 15] [--realizations 256] [--method sos-reinsch]
 """
@@ -60,8 +60,10 @@ def main():
         n * plan.samples * len(plan.components) * 4 / 1e6, a.repeats))
     for name, p, c in (("new arrays", py_new, cpp_new), ("out=", py_out, cpp_out)):
         mp, mc = statistics.median(p), statistics.median(c)
-        print("  %-10s  Python / C++ = %.3f  (spread of the ratio over repeats: %.3f ... %.3f)" % (
-            name, mp / mc, min(x / y for x, y in zip(p, c)), max(x / y for x, y in zip(p, c))))
+        print("  %-10s  Python / C++ = %.3f (medians), %.3f (fastest of each; the least disturbed by "
+              "other load), pairwise %.3f ... %.3f" % (name, mp / mc, min(p) / min(c),
+                                                         min(x / y for x, y in zip(p, c)),
+                                                         max(x / y for x, y in zip(p, c))))
 
 
 if __name__ == "__main__":

@@ -331,32 +331,35 @@ struct PlanCore {
     const std::int64_t samples = generator->samples();
     const std::size_t bytes = static_cast<std::size_t>(count) * static_cast<std::size_t>(samples) * 4;
     std::vector<double> out;
-    std::vector<void*> kept;
+    auto allocate = [&] {
+      auto* p = static_cast<float*>(std::aligned_alloc(64, (bytes + 63) / 64 * 64));
+      if (!p) throw std::bad_alloc();
+      return p;
+    };
+    // Reused buffers are allocated and touched before the clock starts, as an `out` array is.
+    std::vector<float*> kept;
+    if (!fresh)
+      for (std::size_t k = 0; k < n; ++k) {
+        kept.push_back(allocate());
+        std::memset(kept.back(), 0, bytes);
+      }
     for (int i = 0; i < repeats; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
+      if (fresh)
+        for (std::size_t k = 0; k < n; ++k) kept.push_back(allocate());
       RowDestinations dst;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (kept.size() <= k || fresh) {
-          void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
-          if (!p) throw std::bad_alloc();
-          if (fresh && kept.size() > k) {
-            std::free(kept[k]);
-            kept[k] = p;
-          } else {
-            kept.push_back(p);
-          }
-        }
-        dst.rows.push_back(static_cast<float*>(kept[k]));
+      for (float* p : kept) {
+        dst.rows.push_back(p);
         dst.row_stride.push_back(samples);
       }
       generate_rows(*generator, seed, first, count, dst);
       out.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (fresh) {
-        for (void* p : kept) std::free(p);
+        for (float* p : kept) std::free(p);
         kept.clear();
       }
     }
-    for (void* p : kept) std::free(p);
+    for (float* p : kept) std::free(p);
     return out;
   }
 };
