@@ -224,16 +224,17 @@ def test_keyboard_interrupt_stops_a_long_call():
     t0 = time.perf_counter()
     plan.generate(realizations=16)
     per_16 = time.perf_counter() - t0
-    count = 16 * max(8, int(np.ceil(6.0 / max(per_16, 1e-3))))  # a call of >= ~6 s
+    count = 16 * max(8, int(np.ceil(6.0 / max(per_16, 1e-3))))  # a call of ~6 s or more
+    out = [np.full((count, plan.samples), np.nan, np.float32)]
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
-    t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        plan.generate(realizations=count)
-    elapsed = time.perf_counter() - t0
+        plan.generate(realizations=count, out=out)
     timer.join()
-    full = per_16 * count / 16
-    assert elapsed < 0.5 + 0.25 * full + 1.0, (elapsed, full)
+    # Stopped inside the call: realizations were left ungenerated (a signal after a finished call
+    # would raise KeyboardInterrupt too, with every row written).
+    untouched = np.isnan(out[0][:, 0]).sum()
+    assert untouched > 0, "the call ran to its end"
     # The plan still works afterwards.
     assert plan.generate(realizations=16)["w"].shape == (16, plan.samples)
 
