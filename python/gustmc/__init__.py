@@ -110,6 +110,7 @@ def _source(config: ConfigSource) -> Tuple[str, str, str, List[Tuple[str, Any]]]
     if isinstance(config, os.PathLike):
         return os.fspath(config), "", "", []
     if isinstance(config, str):
+        # TOML text has a '=' (or a table header); anything else is a file name.
         if "\n" in config or "=" in config or "[" in config:
             return "", config, "<string>", []
         return config, "", "", []
@@ -168,9 +169,7 @@ class Plan:
     @classmethod
     def from_toml(cls, toml: Union[str, "os.PathLike[str]"], /, **settings: Any) -> "Plan":
         """A plan from a TOML file (path) or TOML text, then ``settings`` as ``--set``."""
-        if isinstance(toml, str) and not os.path.exists(toml):
-            return cls._from(("", toml, "<string>", []), settings)
-        return cls._from((os.fspath(toml), "", "", []), settings)
+        return cls._from(_source(toml if isinstance(toml, str) else os.fspath(toml)), settings)
 
     @classmethod
     def _from(cls, src: Tuple[str, str, str, List[Tuple[str, Any]]], settings: Mapping[str, Any]) -> "Plan":

@@ -290,3 +290,16 @@ def test_stepper_reproduces_generate_without_allocating():
         st.step(-1.0, 0.02)
     with pytest.raises(ValueError, match="generator.method"):
         gustmc.Stepper(gustmc.Plan(length_ft=4000))
+
+
+def test_toml_sources_and_their_errors(tmp_path):
+    job = tmp_path / "job.toml"
+    job.write_text(SOS_TOML)
+    a, b, c = gustmc.Plan.from_toml(str(job)), gustmc.Plan.from_toml(job), gustmc.Plan(SOS_TOML)
+    assert a.inputs == b.inputs == c.inputs and a.seed == 11
+    with pytest.raises(OSError, match="missing.toml"):
+        gustmc.Plan.from_toml(str(tmp_path / "missing.toml"))
+    with pytest.raises(ValueError, match="<string>"):
+        gustmc.Plan("[run]\nseed = = 3\n")
+    with pytest.raises(ValueError, match="run.seed"):
+        gustmc.Plan.from_toml(SOS_TOML, seed=-1)
