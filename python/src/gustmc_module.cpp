@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <time.h>
 #include <vector>
 
 #include "gustmc/analyze_job.hpp"
@@ -136,6 +137,13 @@ nb::object numpy_owning(float* p, std::int64_t rows, std::int64_t columns) {
     throw nb::python_error();
   }
   return nb::steal(arr);
+}
+
+/// CPU seconds of the whole process (every thread), as Python's time.process_time().
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // ---- long calls: GIL released, Ctrl-C honoured ---------------------------------------------------
@@ -322,8 +330,9 @@ struct PlanCore {
     return d;
   }
 
-  /// Seconds of generate_rows into buffers allocated in C++ as generate() allocates them (fresh)
-  /// or into the same buffers each time: the C++ side of bench/python_generate.py.
+  /// Wall and process CPU seconds (wall_0, cpu_0, wall_1, ...) of generate_rows into buffers
+  /// allocated in C++ as generate() allocates them (fresh) or into the same buffers each time: the
+  /// C++ side of bench/python_generate.py.
   std::vector<double> cpp_seconds(std::uint64_t seed, std::uint64_t first, std::int64_t count,
                                   int repeats, bool fresh) const {
     nb::gil_scoped_release release;
@@ -345,6 +354,7 @@ struct PlanCore {
       }
     for (int i = 0; i < repeats; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = process_cpu_s();
       if (fresh)
         for (std::size_t k = 0; k < n; ++k) kept.push_back(allocate());
       RowDestinations dst;
@@ -354,6 +364,7 @@ struct PlanCore {
       }
       generate_rows(*generator, seed, first, count, dst);
       out.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      out.push_back(process_cpu_s() - c0);
       if (fresh) {
         for (float* p : kept) std::free(p);
         kept.clear();

@@ -218,13 +218,14 @@ def test_short_names_and_sections():
 def test_keyboard_interrupt_stops_a_long_call():
     if threading.current_thread() is not threading.main_thread():
         pytest.skip("signals reach the main thread only")
-    # The exact SoS with libm and 2,000 terms: slow per sample.
-    plan = gustmc.Plan(method="sos-exact-libm", fraction=5e-4, components="w", dx_ft=4,
-                       length_ft=1e5)
+    # The exact SoS with libm and 1,000 terms: slow per sample, short granules (16 x 5,000 samples),
+    # so the engine sees the cancel flag soon.
+    plan = gustmc.Plan(method="sos-exact-libm", fraction=1e-3, components="w", dx_ft=4,
+                       length_ft=2e4)
     t0 = time.perf_counter()
     plan.generate(realizations=16)
     per_16 = time.perf_counter() - t0
-    count = 16 * max(8, int(np.ceil(6.0 / max(per_16, 1e-3))))  # a call of ~6 s or more
+    count = 16 * max(8, int(np.ceil(4.0 / max(per_16, 1e-3))))  # a call of ~4 s or more
     out = [np.full((count, plan.samples), np.nan, np.float32)]
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
@@ -303,3 +304,23 @@ def test_toml_sources_and_their_errors(tmp_path):
         gustmc.Plan("[run]\nseed = = 3\n")
     with pytest.raises(ValueError, match="run.seed"):
         gustmc.Plan.from_toml(SOS_TOML, seed=-1)
+
+
+def test_keyboard_interrupt_stops_a_run_and_leaves_no_file(tmp_path):
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("signals reach the main thread only")
+    job = dict(method="sos-exact-libm", fraction=1e-3, components="w", dx_ft=4, length_ft=2e4,
+               **{"analysis.enabled": False})
+    plan = gustmc.Plan(**job)
+    t0 = time.perf_counter()
+    plan.generate(realizations=16)
+    per_16 = time.perf_counter() - t0
+    count = 16 * max(8, int(np.ceil(4.0 / max(per_16, 1e-3))))
+    out = tmp_path / "interrupted.h5"
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gustmc.run(output=out, realizations=count, **job)
+    timer.join()
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [], list(tmp_path.iterdir())   # no temporary left either
