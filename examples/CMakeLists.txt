@@ -24,9 +24,10 @@ if(GUSTMC_BUILD_TESTS)
   add_test(NAME example.plot_gustmc
            COMMAND ${CMAKE_COMMAND} -DGUSTMC=$<TARGET_FILE:gustmc>
                    -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/plot_gustmc.py
+                   -DLAYOUT_TEST=${CMAKE_CURRENT_SOURCE_DIR}/plot_gustmc_layout_test.py
                    -DWORK=${PROJECT_BINARY_DIR}/examples/plot_gustmc_test
                    "-DPYTHONS=${_plot_pythons}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_gustmc_test.cmake)
-  set_tests_properties(example.plot_gustmc PROPERTIES LABELS example TIMEOUT 120
+  set_tests_properties(example.plot_gustmc PROPERTIES LABELS example TIMEOUT 240
                        SKIP_REGULAR_EXPRESSION "SKIP: ")
 endif()

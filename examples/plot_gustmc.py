@@ -2,11 +2,14 @@
 """Figures of a gustmc study, drawn from the /analysis group of gustmc-ensemble HDF5 files.
 
     plot_gustmc.py FILE [FILE2 ...] --out DIR [--beal-csv OUTPUT_OF_beal_tradeoff]
+                   [--figures LIST] [--exceedance-rate ft|hour] [--exceedance-levels sigma|physical]
+                   [--check-layout]
 
 Each FILE is written by `gustmc run` and analysed by `gustmc analyze FILE` (or by `gustmc run`
 in-situ), or is a `gustmc discrete-gust` file; the layouts read here are those of
 docs/file-format.md (gustmc-ensemble with /analysis, gustmc-discrete-gust). One PNG per figure goes
-into DIR:
+into DIR (--figures picks some: spectra, histories, sample-hold, beal, psd, exceedance, loads,
+discrete-gust; default all):
 
   fig1_6_spectra.png        von Karman (Beal Fig. 1) and Dryden (Fig. 6) Phi_u, Phi_w: psd_target
                             (the spectrum of the sampled sequence: aliased for the filter methods,
@@ -21,8 +24,11 @@ into DIR:
                             line spectrum) get no band
   exceedance.png            up-crossing rates N(y), Monte Carlo (95 % CI from the between-record
                             variance of the counts) vs Rice, the sampled-Gaussian rate and, for SoS,
-                            gustmc's SoS prediction rate_sos_per_ft; SoS files show their bound A K
-  loads_exceedance.png      /analysis/loads/<output> crossings vs Rice with the PSD-method sigma and
+                            gustmc's SoS prediction rate_sos_per_ft; SoS files show their bound A K.
+                            Per ft of path or, --exceedance-rate hour, per hour of flight (x V x
+                            3600 s/h); levels in sigma or, --exceedance-levels physical, in ft/s
+  loads_exceedance.png      every /analysis/loads/<output> of every file (a column per file, a row
+                            per output): crossings per hour vs Rice with the PSD-method sigma and
                             N0 (CS-25.341(b)) and with the N0 a record sampled at dt shows (what the
                             Monte-Carlo count estimates), the design level and the limit load
   discrete_gust_<file>.png  CS-25.341(a) tuning: each output's peak response against the gust
@@ -32,8 +38,12 @@ into DIR:
 It also prints the numbers it draws (bins inside the band, Monte Carlo / prediction ratios at 0,
 2, 3, 4 sigma, the PSD method vs Monte Carlo for every loads output).
 
-A figure whose data are not in the given files is skipped with a note on stdout. Exit status: 0 on
-success, 2 for a bad argument or a file that is not an analysed gustmc file.
+A figure whose data are not in the given files is skipped with a note on stdout. Every figure is
+checked before it is saved (layout_problems): each drawn text (titles, axis and tick labels,
+legend texts, annotations) must lie inside the canvas and no legend may hide more than 1 % of a
+plotted line, marker set or error bar; problems are reported on stderr. Exit status: 0 on
+success, 2 for a bad argument or a file that is not an analysed gustmc file, 3 with
+--check-layout when a figure has a layout problem.
 
 Needs python3, numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib,
 installed by .ci/setup.sh). Draws with the Agg backend (no display).
@@ -277,7 +287,154 @@ def chi2_ratio_band(dof, level=0.99):
 # Figures
 
 
+# ----------------------------------------------------------------------------------------------
+# Layout: every text inside the canvas, no legend over the data
+
+
+def _drawn_texts(fig):
+    """Draws `fig` and returns (renderer, the Text artists actually drawn: titles, axis labels,
+    tick labels of the ticks inside the view, legend texts, annotations)."""
+    from matplotlib.text import Text
+    drawn = []
+    original = Text.draw
+
+    def recording(self, renderer):
+        if self.get_visible() and self.get_text().strip():
+            drawn.append(self)
+        return original(self, renderer)
+
+    Text.draw = recording
+    try:
+        fig.canvas.draw()
+    finally:
+        Text.draw = original
+    return fig.canvas.get_renderer(), drawn
+
+
+def _data_samples(ax, renderer):
+    """(artist, display points) of the data drawn in `ax`: the vertices of markers, lines densified
+    to about 2 px, error bars; clipped to the axes (what lies outside it is not drawn). Fills and
+    grid lines are left out (a legend may sit on a shaded band)."""
+    from matplotlib.collections import LineCollection
+    box = ax.bbox
+    out = []
+
+    def inside_axes(p):
+        return p[(p[:, 0] >= box.x0 - 0.5) & (p[:, 0] <= box.x1 + 0.5) &
+                 (p[:, 1] >= box.y0 - 0.5) & (p[:, 1] <= box.y1 + 0.5)]
+
+    def densify(p):
+        if len(p) < 2:
+            return p
+        seg = np.diff(p, axis=0)
+        n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / 2.0)).astype(int)
+        n = np.minimum(n, 2000)
+        pts = [p[:1]]
+        for a, d, k in zip(p[:-1], seg, n):
+            pts.append(a + d * (np.arange(1, k + 1)[:, None] / k))
+        return np.concatenate(pts)
+
+    for ln in ax.lines:
+        if not ln.get_visible() or ln.get_label() == "_nolegend_grid":
+            continue
+        xy = np.column_stack([np.asarray(ln.get_xdata(orig=False), dtype=float),
+                              np.asarray(ln.get_ydata(orig=False), dtype=float)])
+        if xy.size == 0:
+            continue
+        p = ln.get_transform().transform(xy)
+        p = p[np.all(np.isfinite(p), axis=1)]
+        styled_line = ln.get_linestyle() not in ("None", "none", "", " ") and ln.get_linewidth() > 0
+        if styled_line:
+            p = densify(p)
+        p = inside_axes(p)
+        if len(p):
+            out.append((ln, p))
+    for col in ax.collections:
+        if not col.get_visible() or not isinstance(col, LineCollection):
+            continue
+        segs = [col.get_transform().transform(np.asarray(s_, dtype=float)) for s_ in col.get_segments()
+                if len(s_)]
+        if segs:
+            p = inside_axes(np.concatenate([densify(s_) for s_ in segs]))
+            p = p[np.all(np.isfinite(p), axis=1)]
+            if len(p):
+                out.append((col, p))
+    return out
+
+
+LEGEND_COVER_LIMIT = 0.01  # the largest share of one artist's drawn samples a legend may hide
+
+
+def layout_problems(fig):
+    """What keeps `fig` from print: a text (title, axis or tick label, legend text, annotation)
+    not wholly inside the canvas, or a legend that hides more than LEGEND_COVER_LIMIT of the
+    samples of any plotted line, marker set or error bar of any axes of the figure. Returns a
+    list of sentences, empty when the figure is clean."""
+    from matplotlib.legend import Legend
+    renderer, texts = _drawn_texts(fig)
+    canvas = fig.bbox
+    tol = 0.5  # px
+    problems = []
+    for t in texts:
+        b = t.get_window_extent(renderer)
+        if b.x0 < canvas.x0 - tol or b.y0 < canvas.y0 - tol or b.x1 > canvas.x1 + tol or \
+                b.y1 > canvas.y1 + tol:
+            problems.append(f"text {t.get_text()[:60]!r} reaches outside the canvas "
+                            f"(x {b.x0:.0f}..{b.x1:.0f} of 0..{canvas.x1:.0f} px, "
+                            f"y {b.y0:.0f}..{b.y1:.0f} of 0..{canvas.y1:.0f} px)")
+    legends = [a for a in fig.findobj(Legend) if a.get_visible()]
+    samples = [s_ for ax in fig.axes for s_ in _data_samples(ax, renderer)]
+    for leg in legends:
+        b = leg.get_window_extent(renderer)
+        for artist, p in samples:
+            if artist in getattr(leg, "legend_handles", getattr(leg, "legendHandles", [])):
+                continue
+            hit = (p[:, 0] > b.x0) & (p[:, 0] < b.x1) & (p[:, 1] > b.y0) & (p[:, 1] < b.y1)
+            n = int(hit.sum())
+            if n >= 2 and n > LEGEND_COVER_LIMIT * len(p):
+                what = artist.get_label() if not str(artist.get_label()).startswith("_") else \
+                    type(artist).__name__
+                first = leg.get_texts()[0].get_text()[:40] if leg.get_texts() else ""
+                problems.append(f"legend ({first!r} ...) covers {100 * n / len(p):.0f} % of "
+                                f"{what[:50]!r}")
+    return problems
+
+
+LAYOUT_FAILURES = []  # the figures of this run with a layout problem
+
+
+def _wrap(text, width_in, fontsize):
+    """`text` wrapped to lines of about width_in inches at fontsize pt (DejaVu Sans averages
+    about 0.55 em per character; 0.6 leaves a margin); its own line breaks are kept."""
+    import textwrap
+    chars = max(20, int(width_in * 72.0 / (0.6 * fontsize)))
+    return "\n".join(textwrap.fill(line, chars) if line else "" for line in text.split("\n"))
+
+
+def _figure(width_in, height_in):
+    """A figure laid out by matplotlib's constrained layout (labels, titles and legends outside
+    the axes get their room)."""
+    fig = plt.figure(figsize=(width_in, height_in), layout="constrained")
+    fig.get_layout_engine().set(w_pad=0.06, h_pad=0.06, wspace=0.03, hspace=0.03)
+    return fig
+
+
+def _legend_axes(fig, slot, handles, labels, ncol, fontsize=7.5):
+    """A legend in its own axes (no frame, no data) at `slot` of a gridspec: beside the data,
+    never over it; constrained layout gives it the height it needs."""
+    lax = fig.add_subplot(slot)
+    lax.set_axis_off()
+    lax.legend(handles, labels, loc="upper center", ncol=ncol, fontsize=fontsize, frameon=False,
+               borderaxespad=0.0, handlelength=2.6, columnspacing=1.6)
+    return lax
+
+
 def _save(fig, out_dir, name):
+    problems = layout_problems(fig)
+    for p_ in problems:
+        print(f"layout {name}: {p_}", file=sys.stderr)
+    if problems:
+        LAYOUT_FAILURES.append(name)
     path = os.path.join(out_dir, name)
     fig.savefig(path, dpi=DPI, facecolor="white")
     plt.close(fig)
@@ -288,7 +445,7 @@ def _save(fig, out_dir, name):
         q.save(path, optimize=True)
     except (ImportError, AttributeError):
         pass  # Pillow missing or too old: keep matplotlib's RGBA PNG
-    print(f"wrote {path}")
+    print(f"wrote {path}" + (f" (layout: {len(problems)} problem(s), see stderr)" if problems else ""))
     return path
 
 
@@ -311,8 +468,12 @@ def fig_spectra(files, out_dir):
                                   (dr, "Beal Fig. 6: Dryden spectra")) if f is not None]
     if not panels:
         return _skip(name, "no file with /analysis/u or /analysis/w")
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.6), squeeze=False)
-    for ax, (f, title) in zip(axes[0], panels):
+    width = 6.4 * len(panels)
+    fig = _figure(width, 5.6)
+    gs = fig.add_gridspec(2, len(panels), height_ratios=[1, 0.01])
+    for j, (f, title) in enumerate(panels):
+        ax = fig.add_subplot(gs[0, j])
+        handles = []
         for c, style in (("u", "-"), ("w", "--")):
             ch = f.channels.get(c)
             if ch is None or ch.d("psd_target") is None:
@@ -327,29 +488,30 @@ def fig_spectra(files, out_dir):
             top = 0.25 * (band if np.isfinite(band) and band > 0 else om.max())
             hi = (om >= 0.1 * top) & (om <= top)
             slope = np.polyfit(np.log(om[hi]), np.log(ph[hi]), 1)[0] if hi.sum() > 2 else float("nan")
-            ax.loglog(om, ph, style, lw=1.8,
-                      label=f"Φ_{c}/σ_{c}²  (σ_{c} = {ch.a('sigma_spec'):.3g} ft/s"
-                            + (f", L_{c} = {L:g} ft" if L else "")
-                            + f"; slope {slope:.2f} over {0.1 * top:.2g}–{top:.2g} rad/ft)")
+            handles += ax.loglog(om, ph, style, lw=1.8,
+                                 label=f"Φ_{c}/σ_{c}²: σ_{c} = {ch.a('sigma_spec'):.3g} ft/s"
+                                       + (f", L_{c} = {L:g} ft" if L else "")
+                                       + f"; slope {slope:.2f} over {0.1 * top:.2g}–{top:.2g} rad/ft")
             if np.isfinite(band) and band < 0.98 * np.nanmax(ch.d("omega_rad_per_ft")) and c == "u":
                 ax.axvline(band, color="k", lw=0.7, ls=":")
-                ax.text(band, 0.03, " SoS band edge\n (Φ = 0 above)", transform=ax.get_xaxis_transform(),
-                        fontsize=7.5)
+                ax.text(band, 0.97, "SoS band edge\n(Φ = 0 above) ", transform=ax.get_xaxis_transform(),
+                        fontsize=7.5, ha="right", va="top")
         h = f.root.get("turbulence.altitude_ft")
-        ax.set_title(f"{title}\n{f.root.get('turbulence.spec', '')}, h = {h:g} ft "
-                     f"(from {os.path.basename(f.path)})", fontsize=9.5)
+        ax.set_title(_wrap(f"{title}\n{f.root.get('turbulence.spec', '')}, h = {h:g} ft "
+                           f"(from {os.path.basename(f.path)})", width / len(panels), 9.5), fontsize=9.5)
         ax.set_xlabel("Ω [rad/ft]")
-        ax.set_ylabel("Φ(Ω) / σ²  [ft/rad]  (one-sided, ∫Φ dΩ = σ²)")
+        ax.set_ylabel("Φ(Ω) / σ²  [ft/rad]\n(one-sided, ∫Φ dΩ = σ²)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8.5)
+        _legend_axes(fig, gs[1, j], handles, [_wrap(h_.get_label(), width / len(panels) - 0.8, 8)
+                                              for h_ in handles], 1, 8)
     if len(panels) == 1:
         missing = "Dryden (Fig. 6)" if dr is None else "von Kármán (Fig. 1)"
         print(f"note {name}: no {missing} file given: drew one panel")
-    fig.suptitle("Spectra of the sampled sequences: psd_target of /analysis normalised to unit σ as "
-                 "in the paper (Ω from 2π/(analysis.welch_segment Dx) to π/Dx)\n"
-                 "filter methods: the aliased spectrum (it rises above the continuous Φ near π/Dx); "
-                 "SoS: the retained band, zero above its edge", fontsize=9.5)
-    fig.tight_layout()
+    fig.suptitle(_wrap("Spectra of the sampled sequences: psd_target of /analysis normalised to unit σ as "
+                       "in the paper (Ω from 2π/(analysis.welch_segment Dx) to π/Dx); "
+                       "filter methods: the aliased spectrum (it rises above the continuous Φ near "
+                       "π/Dx); SoS: the retained band, zero above its edge", width - 0.3, 9.5),
+                 fontsize=9.5)
     return _save(fig, out_dir, name)
 
 
@@ -360,8 +522,9 @@ def fig_histories(files, out_dir, length_ft):
         return _skip(name, "no file stores /u or /w histories (output.store = statistics with "
                            "output.keep_histories = 0?)")
     comps = [c for c in ("u", "w") if any(c in f.history_rows for f in have)]
-    fig, axes = plt.subplots(len(comps), len(have), figsize=(6.4 * len(have), 2.5 * len(comps) + 0.8),
-                             squeeze=False, sharex="col")
+    width = 6.4 * len(have)
+    fig = _figure(width, 2.5 * len(comps) + 1.2)
+    axes = fig.subplots(len(comps), len(have), squeeze=False, sharex="col")
     for j, f in enumerate(have):
         for i, c in enumerate(comps):
             ax = axes[i][j]
@@ -379,11 +542,11 @@ def fig_histories(files, out_dir, length_ft):
             ax.set_ylabel(f"{c}_g [{f.history_units.get(c, 'ft/s')}]")
             ax.grid(True, alpha=0.3)
             if i == 0:
-                ax.set_title(f"{f.label}\nrealization {f.root.get('first_realization', 0)}, seed "
-                             f"{f.root.get('seed')}; dotted: ±σ (spec)", fontsize=9.5)
+                ax.set_title(_wrap(f"{f.label}\nrealization {f.root.get('first_realization', 0)}, "
+                                   f"seed {f.root.get('seed')}; dotted: ±σ (spec)", 6.0, 9.5),
+                             fontsize=9.5)
         axes[-1][j].set_xlabel("x [ft]")
     fig.suptitle("Beal Fig. 5: sample u_g and w_g histories", fontsize=10.5)
-    fig.tight_layout()
     return _save(fig, out_dir, name)
 
 
@@ -402,7 +565,8 @@ def fig_sample_hold(files, out_dir):
         return dx / math.pi * np.where(small, 1.0 - a * a / 12, 2 * (1 - np.cos(safe)) / (safe * safe))
 
     dr = next((f for f in files if f.is_dryden and ("u" in f.channels or "w" in f.channels)), None)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12.4, 4.6))
+    fig = _figure(12.4, 5.0)
+    a1, a2 = fig.subplots(1, 2)
     om = np.linspace(0.0, 2.5, 1001)
     dxs = [10.0] + sorted({f.dx_ft for f in files} - {10.0})
     for dx in dxs:
@@ -450,7 +614,6 @@ def fig_sample_hold(files, out_dir):
     a2.set_ylim(1e-7, 3)
     a2.grid(True, which="both", alpha=0.3)
     a2.legend(fontsize=7.5, loc="lower left")
-    fig.tight_layout()
     return _save(fig, out_dir, name)
 
 
@@ -508,7 +671,9 @@ def fig_beal(beal_path, out_dir):
         return _skip(name, "no --beal-csv given (save the output of "
                            "`taskset -c 0 build/<dir>/bench/beal_tradeoff 15 5` and pass it)")
     rows = parse_beal(beal_path)
-    fig, axes = plt.subplots(1, 3, figsize=(15.5, 4.6))
+    fig = _figure(15.5, 5.8)
+    gs = fig.add_gridspec(2, 3, height_ratios=[1, 0.01])
+    axes = [fig.add_subplot(gs[0, j]) for j in range(3)]
     # The values Beal states in his text (p. 134): break-even at 0.03 rad, savings 39 % at 0.1,
     # 50 % at 0.2, 57 % beyond 0.3 rad; errors 0.032 % at 0.1 and 0.266 % at 0.2 rad.
     paper_t = ([0.03, 0.1, 0.2, 0.3], [1.0, 0.61, 0.50, 0.43])
@@ -523,8 +688,8 @@ def fig_beal(beal_path, out_dir):
             for r in rs:
                 if r["method"].split()[0] in ("rotation", "reinsch", "exact-simd"):
                     ax.axhline(r["time"], color="0.45", lw=0.7, ls="--")
-                    ax.text(0.99, r["time"], f"{c}: {r['method']}: {r['time']:.3g}", fontsize=6.5,
-                            va="bottom", ha="right", color="0.3", transform=ax.get_yaxis_transform())
+                    ax.text(0.01, r["time"], f"{c}: {r['method']}: {r['time']:.3g}", fontsize=6.5,
+                            va="bottom", ha="left", color="0.3", transform=ax.get_yaxis_transform())
     ax.plot(*paper_t, "ks", mfc="none", ms=7, label="Beal 1993, values stated in the text")
     ax.axhline(1.0, color="k", lw=0.6)
     ax.set_xscale("log")
@@ -533,8 +698,8 @@ def fig_beal(beal_path, out_dir):
     ax.set_ylabel("CPU time / exact (scalar, std::sin per term)")
     ax.set_title("Beal Fig. 2: CPU time comparison", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7.5, loc="lower left")
-    for ax, c, fig_no in ((axes[1], "u", 3), (axes[2], "w", 4)):
+    _legend_axes(fig, gs[1, 0], *ax.get_legend_handles_labels(), 1)
+    for j, ax, c, fig_no in ((1, axes[1], "u", 3), (2, axes[2], "w", 4)):
         rs = rows.get(c, [])
         b = [r for r in rs if r["method"].startswith("beal-small-angle") and "scalar" in r["method"]]
         if not b:
@@ -553,10 +718,9 @@ def fig_beal(beal_path, out_dir):
         ax.set_ylabel("mean |y − y_exact| / σ  [%]")
         ax.set_title(f"Beal Fig. {fig_no}: errors in {c} using the approximate method", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8, loc="upper left")
+        _legend_axes(fig, gs[1, j], *ax.get_legend_handles_labels(), 1)
     fig.suptitle(f"Beal trade-off (K = 99, Dx = 10 ft, 5001 samples), from {os.path.basename(beal_path)}",
                  fontsize=10)
-    fig.tight_layout()
     return _save(fig, out_dir, name)
 
 
@@ -578,11 +742,14 @@ def fig_psd(f, out_dir):
     ncol = min(4, len(chans))
     nrow = (len(chans) + ncol - 1) // ncol
     width = max(4.4 * ncol, 13.0)
-    fig = plt.figure(figsize=(width, 4.3 * nrow + 0.9))
-    outer = fig.add_gridspec(nrow, ncol, hspace=0.42, wspace=0.34)
+    free = nrow * ncol - len(chans)  # empty cells of the last row take the legend
+    fig = _figure(width, 4.4 * nrow + (1.0 if free else 2.0))
+    outer = fig.add_gridspec(nrow + (0 if free else 1), ncol,
+                             height_ratios=[1] * nrow + ([] if free else [0.01]))
     summary = []
+    any_band = False
     for i, (label, ch) in enumerate(chans):
-        inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[2.2, 1], hspace=0.05)
+        inner = outer[i // ncol, i % ncol].subgridspec(2, 1, height_ratios=[2.2, 1])
         ax = fig.add_subplot(inner[0])
         axr = fig.add_subplot(inner[1], sharex=ax)
         om = ch.d("omega_rad_per_ft")
@@ -599,6 +766,7 @@ def fig_psd(f, out_dir):
         okt = np.isfinite(tgt) & (tgt > 0)
         oke = np.isfinite(ex) & (ex > 0)
         banded = bool(np.any(oke))
+        any_band |= banded
         inside = ch.a("psd_bins_inside_99")
         if banded:
             ax.fill_between(om[oke], (ex * lo)[oke], (ex * hi)[oke], color="C1", alpha=0.35, lw=0)
@@ -617,62 +785,66 @@ def fig_psd(f, out_dir):
         else:
             title = f"{label}: line spectrum, no χ² band" if f.is_sos else f"{label}: no χ² band"
             summary.append(f"{label} no band")
-        ax.set_title(title, fontsize=9)
+        ax.set_title(_wrap(title, width / ncol - 0.6, 9), fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.tick_params(labelbottom=False, labelsize=8)
-        if i == 0:
-            ax.legend(fontsize=6.5, loc="lower left")
         if banded:
             ratio = np.where(oke, hat / np.where(oke, ex, 1.0), np.nan)
-            axr.fill_between(om[oke], lo[oke], hi[oke], color="C1", alpha=0.35, lw=0,
-                             label="99 % χ² band (psd_dof)")
+            axr.fill_between(om[oke], lo[oke], hi[oke], color="C1", alpha=0.35, lw=0)
             axr.axhline(1.0, color="C3", lw=0.8, ls="--")
             # where the window matters: the sampled spectrum relative to the band centre
-            axr.semilogx(om[oke & okt], (tgt / np.where(oke, ex, 1.0))[oke & okt], color="C1", lw=0.9,
-                         label="psd_target / psd_expected")
+            axr.semilogx(om[oke & okt], (tgt / np.where(oke, ex, 1.0))[oke & okt], color="C1", lw=0.9)
             axr.semilogx(om, ratio, ".", ms=2, color="C0")
             r_ok = ratio[np.isfinite(ratio)]
             spread = max(np.nanmax(hi[oke]) - 1, 1 - np.nanmin(lo[oke]),
                          np.percentile(np.abs(r_ok - 1), 99.5) if r_ok.size else 0)
             half = min(0.5, max(0.05, 1.3 * spread))
             axr.set_ylim(1 - half, 1 + half)
-            axr.set_ylabel("estimate / psd_expected", fontsize=8)
+            axr.set_ylabel("estimate /\npsd_expected", fontsize=8)
         else:
             ratio = np.where(okt, hat / np.where(okt, tgt, 1.0), np.nan)
             axr.axhline(1.0, color="C1", lw=0.8)
             axr.semilogx(om, ratio, ".", ms=2, color="C0")
             axr.set_ylim(*((0.0, 2.0) if f.is_sos else (0.5, 1.5)))
-            axr.set_ylabel("estimate / psd_target", fontsize=8)
-            axr.text(0.02, 0.94, "line spectrum: no χ² band\n(psd_bins_inside_99 = NaN)" if f.is_sos
-                     else "no psd_expected for this channel (no autocovariance\nin /analysis): no χ² band",
-                     transform=axr.transAxes, fontsize=6.8, va="top")
+            axr.set_ylabel("estimate /\npsd_target", fontsize=8)
         band = ch.a("band_rad_per_ft")
         if np.isfinite(band) and band < 0.98 * om.max():  # an SoS band edge below Nyquist
             for a_ in (ax, axr):
                 a_.axvline(band, color="k", lw=0.7, ls=":")
-            ax.text(band, 0.97, " SoS band edge", transform=ax.get_xaxis_transform(), fontsize=7,
-                    va="top")
+            ax.text(band, 0.97, "SoS band edge ", transform=ax.get_xaxis_transform(), fontsize=7,
+                    va="top", ha="right")
         axr.set_xlabel("Ω [rad/ft]", fontsize=8.5)
         axr.tick_params(labelsize=8)
         axr.grid(True, alpha=0.3)
-        if i == 0 and banded:
-            axr.legend(fontsize=6.5, loc="lower left")
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    entries = [(Line2D([], [], color="C1", lw=1.1), "Φ of the sampled sequence (psd_target)"),
+               (Line2D([], [], color="C0", marker=".", ls="none", ms=5), "Welch estimate (psd_hat)")]
+    if any_band:
+        entries += [(Line2D([], [], color="C3", lw=0.8, ls="--"),
+                     "E[Welch] = Φ through the Hann window (psd_expected)"),
+                    (Patch(color="C1", alpha=0.35, lw=0), "99 % χ² band (psd_dof) around psd_expected"),
+                    (Line2D([], [], color="C1", lw=0.9), "ratio panels: psd_target / psd_expected")]
+    if any(t.endswith("no band") for t in summary):
+        entries.append((Line2D([], [], color="none"),
+                        "no band: a line spectrum (SoS, psd_bins_inside_99 = NaN) or no autocovariance "
+                        "in /analysis; the ratio is then to psd_target"))
+    if free:
+        _legend_axes(fig, outer[nrow - 1, ncol - free:], [e[0] for e in entries],
+                     [_wrap(e[1], width * free / ncol - 1.0, 8) for e in entries], 1, 8)
+    else:
+        _legend_axes(fig, outer[nrow, :], [e[0] for e in entries], [e[1] for e in entries],
+                     min(3, len(entries)), 8)
     note = ""
     if f.is_sos:
         K = next(int(ch.a("sos_terms")) for ch in f.channels.values() if ch.attrs.get("sos_terms"))
         mode = str(f.root.get("generator.frequency_mode", "fixed"))
         note = (f"\nSoS with K = {K} {mode} frequencies is a line spectrum (the same K lines in every "
-                f"segment): no χ² band applies (psd_bins_inside_99 = NaN); the estimate follows Φ only "
-                f"where several lines share a bin")
-    import textwrap
+                f"segment): no χ² band applies; the estimate follows Φ only where several lines share "
+                f"a bin")
     head = (f"Ensemble-averaged Welch PSD vs the spectrum of the sampled sequence "
             f"({f.root.get('turbulence.spec', '')}), {f.describe()}")
-    chars = int(width * 12)  # about 12 characters per inch at 9.5 pt
-    text = "\n".join(textwrap.fill(t, chars) for t in (head + note).split("\n"))
-    fig.suptitle(text, fontsize=9.5)
-    lines = text.count("\n") + 1
-    fig.subplots_adjust(left=0.06 if ncol > 2 else 0.09, right=0.98, bottom=0.07,
-                        top=1 - (0.55 + 0.22 * lines) / fig.get_figheight())
+    fig.suptitle(_wrap(head + note, width - 0.3, 9.5), fontsize=9.5)
     print(f"{name}: " + ("no χ² band (SoS line spectrum); " if f.is_sos else
                          "bins inside the 99 % χ² band of psd_expected: ") + ", ".join(summary))
     return _save(fig, out_dir, name)
@@ -699,14 +871,6 @@ def _rate_points(ax, ch, color, per, x_scale):
     return x
 
 
-def _style_legend(ax, entries, loc, title=None):
-    from matplotlib.lines import Line2D
-    handles = [Line2D([], [], color="0.3", **kw) for _, kw in entries]
-    leg = ax.legend(handles, [t for t, _ in entries], fontsize=7, loc=loc, title=title,
-                    title_fontsize=7.5)
-    ax.add_artist(leg)
-
-
 def _ratio_points(ax, x, num, lo, hi, den, color, dx):
     """num/den with the interval [lo, hi]/den where both are positive; returns the ratios."""
     ok = (den > 0) & (num > 0) & np.isfinite(den)
@@ -721,13 +885,16 @@ def _ratio_points(ax, x, num, lo, hi, den, color, dx):
 EXCEEDANCE_TABLE_SIGMAS = (0.0, 2.0, 3.0, 4.0)
 
 
-def fig_exceedance(files, out_dir, components):
+def fig_exceedance(files, out_dir, components, per_hour=False, physical=False):
     """Per component: N(y) from the Monte-Carlo counts against Rice, the sampled-Gaussian rate
     (Owen's T with rho1) and, for a K-term SoS, gustmc's own SoS prediction rate_sos_per_ft
     (density of K random-phase sines and E|y'| from the characteristic function); below, Monte
     Carlo / sampled Gaussian (the SoS tail deficit, with the SoS prediction's own ratio
     1 + sos_rate_error), and Monte Carlo / the file's own prediction (SoS: rate_sos_per_ft;
-    filter methods: the sampled Gaussian), which is 1 where gustmc predicts its generator."""
+    filter methods: the sampled Gaussian), which is 1 where gustmc predicts its generator.
+    per_hour: rates per hour of flight (per ft x V x 3600 s/h) instead of per ft of path;
+    physical: levels in the component's unit (y_sigma x sigma) instead of multiples of sigma."""
+    from matplotlib.lines import Line2D
     name = "exceedance.png"
     comps = [c for c in components if any(c in f.channels and f.channels[c].d("level") is not None
                                            for f in files)]
@@ -735,59 +902,68 @@ def fig_exceedance(files, out_dir, components):
         return _skip(name, f"no level-crossing data (level, rate_up_per_ft) for {','.join(components)}")
     ncol = min(2, len(comps))
     nrow = (len(comps) + ncol - 1) // ncol
-    fig = plt.figure(figsize=(7.6 * ncol, 9.0 * nrow))
-    outer = fig.add_gridspec(nrow, ncol, hspace=0.2, wspace=0.18)
+    cell_w = 7.6
+    fig = _figure(cell_w * ncol, 10.2 * nrow + 1.2)
+    outer = fig.add_gridspec(nrow + 1, ncol, height_ratios=[1] * nrow + [0.01])
     any_sos = False
     table = []
     for i, c in enumerate(comps):
-        inner = outer[i // ncol, i % ncol].subgridspec(3, 1, height_ratios=[3, 1.15, 1.15], hspace=0.07)
+        inner = outer[i // ncol, i % ncol].subgridspec(4, 1, height_ratios=[3, 1.15, 1.15, 0.01])
         ax = fig.add_subplot(inner[0])
         axr = fig.add_subplot(inner[1], sharex=ax)
         axo = fig.add_subplot(inner[2], sharex=ax)
-        ymin, ymax, file_entries, xmax = [], [], [], 0.0
+        ymin, ymax, file_entries, xmin, xmax = [], [], [], 0.0, 0.0
         nf = sum(1 for f in files if c in f.channels)
+        units = set()
         for k, f in enumerate(files):
             ch = f.channels.get(c)
             if ch is None or ch.d("level") is None:
                 continue
             color = f"C{k}"
             s = ch.sigma
-            x = _rate_points(ax, ch, color, 1.0, s)
+            per = 3600.0 * f.airspeed_fps if per_hour else 1.0
+            xu = s if physical else 1.0  # drawn x per unit of y / sigma
+            units.add(ch.unit or "ft/s")
+            x = _rate_points(ax, ch, color, per, s / xu)  # y / sigma, times xu
+            x = x / xu
             xs = np.linspace(0, x.max(), 200)
-            ax.plot(xs, ch.a("n0_rice_per_ft") * np.exp(-0.5 * xs ** 2), "-", color=color, lw=1.1)
+            ax.plot(xs * xu, per * ch.a("n0_rice_per_ft") * np.exp(-0.5 * xs ** 2), "-", color=color, lw=1.1)
             up, lo, hi = ch.d("rate_up_per_ft"), ch.d("rate_ci_lo_per_ft"), ch.d("rate_ci_hi_per_ft")
             disc = ch.d("rate_discrete_per_ft")
             sos = ch.d("rate_sos_per_ft")
             if disc is not None:
-                ax.plot(x, disc, "--", color=color, lw=0.9)
+                ax.plot(x * xu, per * disc, "--", color=color, lw=0.9)
             if sos is not None:
-                ax.plot(x, np.where(sos > 0, sos, np.nan), ":", color=color, lw=1.7)
-            ymin.append(np.nanmin(np.where(hi > 0, hi, np.nan)))
-            ymax.append(np.nanmax(hi))
-            xmax = max(xmax, x.max())
-            shift = 0.05 * (k - (nf - 1) / 2)
+                ax.plot(x * xu, per * np.where(sos > 0, sos, np.nan), ":", color=color, lw=1.7)
+            ymin.append(per * np.nanmin(np.where(hi > 0, hi, np.nan)))
+            ymax.append(per * np.nanmax(hi))
+            xmax = max(xmax, x.max() * xu)
+            xmin = min(xmin, -0.15 * xu)
+            shift = 0.05 * (k - (nf - 1) / 2) * xu
             r_gauss = r_own = np.full(x.shape, np.nan)
             if disc is not None:
-                r_gauss = _ratio_points(axr, x, up, lo, hi, disc, color, shift)
+                r_gauss = _ratio_points(axr, x * xu, up, lo, hi, disc, color, shift)
                 if ch.d("sos_rate_error") is not None:  # the SoS prediction / the Gaussian one
-                    axr.plot(x, 1 + ch.d("sos_rate_error"), ":", color=color, lw=1.7)
+                    axr.plot(x * xu, 1 + ch.d("sos_rate_error"), ":", color=color, lw=1.7)
                 own = sos if sos is not None else disc
-                r_own = _ratio_points(axo, x, up, lo, hi, own, color, shift)
-            text = (f"{f.label}: N0 = {ch.a('n0_rice_per_ft'):.3g}/ft over Ω ≤ "
-                    f"{ch.a('band_rad_per_ft'):.3g} rad/ft, ρ1 = {ch.a('rho1'):.5f}")
+                r_own = _ratio_points(axo, x * xu, up, lo, hi, own, color, shift)
+            n0 = (f"N0 = {3600 * f.airspeed_fps * ch.a('n0_rice_per_ft'):.4g}/h" if per_hour else
+                  f"N0 = {ch.a('n0_rice_per_ft'):.3g}/ft")
+            text = (f"{f.label}: {n0} over Ω ≤ {ch.a('band_rad_per_ft'):.3g} rad/ft, "
+                    f"ρ1 = {ch.a('rho1'):.5f}, σ = {s:.4g} {ch.unit or 'ft/s'}")
             if ch.attrs.get("sos_terms"):
                 any_sos = True
-                K = int(ch.a("sos_terms"))
                 bound = ch.a("sos_tail_bound") / s
                 text += (f"; kurtosis {ch.a('sos_kurtosis'):.4f}, E|y'| = "
                          f"{ch.a('sos_derivative_ratio'):.4f} × Gaussian, A K = {bound:.2f} σ")
                 if bound <= 1.25 * x.max():
-                    xmax = max(xmax, 1.03 * bound)
+                    xmax = max(xmax, 1.03 * bound * xu)
                     for a_ in (ax, axr, axo):
-                        a_.axvline(bound, color=color, lw=1.0, ls="-.")
-                    ax.annotate(f"A K = σ√(2K)\n= {bound:.2f} σ", (bound, 0.5), xycoords=("data", "axes fraction"),
-                                xytext=(-4, 0), textcoords="offset points", ha="right", fontsize=7.5, color=color)
-            file_entries.append((text, dict(color=color, marker="o", ls="-", ms=4)))
+                        a_.axvline(bound * xu, color=color, lw=1.0, ls="-.")
+                    ax.annotate(f"A K = σ√(2K)\n= {bound:.2f} σ", (bound * xu, 0.5),
+                                xycoords=("data", "axes fraction"), xytext=(-4, 0),
+                                textcoords="offset points", ha="right", fontsize=7.5, color=color)
+            file_entries.append((Line2D([], [], color=color, marker="o", ls="-", ms=4), text))
             for w in str(ch.attrs.get("warnings") or "").splitlines():
                 print(f"note exceedance ({os.path.basename(f.path)}): {w}")
             for h in EXCEEDANCE_TABLE_SIGMAS:
@@ -800,9 +976,10 @@ def fig_exceedance(files, out_dir, components):
                               r_own[j] if sos is not None else float("nan"),
                               (1 + ch.d("sos_rate_error")[j]) if sos is not None else float("nan")))
         ax.set_yscale("log")
-        if ymin:  # headroom above N0 for the file legend
-            ax.set_ylim(bottom=0.3 * min(ymin), top=40 * max(ymax))
-        ax.set_xlim(-0.15, xmax + 0.15)
+        if ymin:
+            ax.set_ylim(bottom=0.3 * min(ymin), top=3 * max(ymax))
+        pad = 0.02 * (xmax - xmin)
+        ax.set_xlim(xmin - pad, xmax + pad)
         ax.tick_params(labelbottom=False)
         axr.tick_params(labelbottom=False)
         for a_, lab, yl in ((axr, "MC / sampled\nGaussian", (0, 2)), (axo, "MC / own\nprediction", (0.5, 1.5))):
@@ -810,58 +987,65 @@ def fig_exceedance(files, out_dir, components):
             a_.set_ylim(*yl)
             a_.grid(True, alpha=0.3)
             a_.set_ylabel(lab, fontsize=8.5)
-        axr.text(0.01, 0.06, "dotted: gustmc's SoS prediction / sampled Gaussian (1 + sos_rate_error)",
-                 transform=axr.transAxes, fontsize=7)
-        axo.text(0.01, 0.06, "own prediction: rate_sos_per_ft for SoS, the sampled Gaussian for a filter",
-                 transform=axo.transAxes, fontsize=7)
-        axo.set_xlabel(f"level y / σ_{c}  (σ: the generator's own σ, sigma_generated)")
-        ax.set_ylabel("up-crossings of +y per ft of path [1/ft]")
+        if physical:
+            unit = units.pop() if len(units) == 1 else "unit"
+            axo.set_xlabel(f"level y [{unit}]  (y / σ × σ, σ: the generator's own, sigma_generated)")
+        else:
+            axo.set_xlabel(f"level y / σ_{c}  (σ: the generator's own σ, sigma_generated)")
+        ax.set_ylabel("up-crossings of +y per hour of flight [1/h]" if per_hour else
+                      "up-crossings of +y per ft of path [1/ft]")
         ax.set_title(f"{c}: exceedance N(y), Monte Carlo vs Rice N0 exp(−y²/2σ²)", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-        from matplotlib.lines import Line2D
-        ax.legend([Line2D([], [], **kw) for _, kw in file_entries], [t for t, _ in file_entries],
-                  fontsize=6.5, loc="upper right")
-        ax.add_artist(ax.get_legend())
-        styles = [("Monte Carlo up-crossings of +y (95 % CI, between-record variance)",
-                   dict(marker="o", ls="none", ms=4)),
-                  ("down-crossings of −y", dict(marker="x", ls="none", ms=4)),
-                  ("no crossing: 95 % upper bound", dict(marker="v", ls="none", mfc="none", ms=5)),
-                  ("Rice, N0 from the band-limited Φ", dict(ls="-")),
-                  ("sampled Gaussian (Owen's T, ρ1)", dict(ls="--"))]
-        if any_sos:
-            styles += [("SoS prediction: K random-phase sines (rate_sos_per_ft)", dict(ls=":", lw=1.7))]
-        _style_legend(ax, styles, "lower left")
+        _legend_axes(fig, inner[3], [e[0] for e in file_entries],
+                     [_wrap(e[1], cell_w - 1.0, 7.5) for e in file_entries], 1, 7.5)
+    styles = [("Monte Carlo up-crossings of +y (95 % CI, between-record variance)",
+               dict(marker="o", ls="none", ms=4)),
+              ("down-crossings of −y", dict(marker="x", ls="none", ms=4)),
+              ("no crossing: 95 % upper bound", dict(marker="v", ls="none", mfc="none", ms=5)),
+              ("Rice, N0 from the band-limited Φ", dict(ls="-")),
+              ("sampled Gaussian (Owen's T, ρ1)", dict(ls="--"))]
+    if any_sos:
+        styles += [("SoS prediction: K random-phase sines (rate_sos_per_ft); in the middle panel "
+                    "its ratio to the sampled Gaussian, 1 + sos_rate_error", dict(ls=":", lw=1.7))]
+    styles += [("lower panel, own prediction: rate_sos_per_ft for SoS, the sampled Gaussian for a "
+                "filter", dict(ls="none"))]
+    _legend_axes(fig, outer[nrow, :], [Line2D([], [], color="0.3", **kw) for _, kw in styles],
+                 [_wrap(t, cell_w * ncol / 2 - 0.8, 7.5) for t, _ in styles], 2, 7.5)
     if table:
         print(f"{name}: component | file | level | up-crossings | se/count | MC/sampled Gaussian | "
               f"MC/SoS prediction | SoS prediction/Gaussian")
         for c, lab, h, n, se, rg, ro, rs in table:
             print(f"  {c} | {lab} | {h:g} σ | {n} | {se:.4f} | {rg:.4f} | {ro:.4f} | {rs:.4f}")
-    fig.suptitle("Level-crossing exceedance curves  ·  " +
-                 "; ".join(f"{f.label}: {f.analysis.get('realizations')} × "
-                           f"{float(f.analysis.get('samples')) * f.dx_ft:,.0f} ft" for f in files),
-                 fontsize=9.5)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.06, top=0.935)
+    fig.suptitle(_wrap("Level-crossing exceedance curves  ·  " +
+                       "; ".join(f"{f.label}: {f.analysis.get('realizations')} × "
+                                 f"{float(f.analysis.get('samples')) * f.dx_ft:,.0f} ft" for f in files),
+                       cell_w * ncol - 0.3, 9.5), fontsize=9.5)
     return _save(fig, out_dir, name)
 
 
+def _loads_outputs(f):
+    """The loads outputs of `f` with level-crossing data and the PSD method, delta_nz first."""
+    return sorted((k for k, ch in f.loads.items() if ch.d("level") is not None and "psd_sigma" in ch.attrs),
+                  key=lambda k: (k != "delta_nz", k))
+
+
 def fig_loads(files, out_dir):
+    """Every loads output of every file: Monte-Carlo up-crossings per hour of flight against Rice
+    with the PSD method's sigma and N0 (CS-25.341(b)), the design level at the design rate and
+    the limit load increment U_sigma A-bar; below, Monte Carlo / the PSD method."""
     name = "loads_exceedance.png"
-    items = []
-    for f in files:  # one panel per file: delta_nz, else its first output with the PSD method
-        outs = sorted((k for k, ch in f.loads.items() if ch.d("level") is not None and "psd_sigma" in ch.attrs),
-                      key=lambda k: (k != "delta_nz", k))
-        if outs:
-            items.append((f, outs[0], f.loads[outs[0]]))
-    if not items:
+    have = [(f, _loads_outputs(f)) for f in files]
+    have = [(f, outs) for f, outs in have if outs]
+    if not have:
         return _skip(name, "no /analysis/loads/<output> with psd_* attributes in the given files")
-    items = items[:3]
+    outputs = sorted({k for _, outs in have for k in outs}, key=lambda k: (k != "delta_nz", k))
+    print(f"{name}: panels " + ", ".join(f"{os.path.basename(f.path)} {k}" for f, outs in have
+                                         for k in outs))
     print(f"{name}: PSD method vs Monte Carlo (95 % CI), every loads output")
-    for f in files:
-        for k, ch in sorted(f.loads.items()):
-            if "psd_sigma" not in ch.attrs:
-                continue
-            u = ch.unit
-            print(f"  {os.path.basename(f.path)} {k} [{u}]: "
+    for f, outs in have:
+        for k in outs:
+            ch = f.loads[k]
+            print(f"  {os.path.basename(f.path)} {k} [{ch.unit}]: "
                   f"sigma {ch.a('psd_sigma'):.5g} vs {ch.a('mc_sigma'):.5g} "
                   f"[{ch.a('mc_sigma_lo'):.5g}, {ch.a('mc_sigma_hi'):.5g}]; "
                   f"A-bar {ch.a('psd_a_bar'):.5g} vs {ch.a('mc_a_bar'):.5g}; "
@@ -871,92 +1055,106 @@ def fig_loads(files, out_dir):
                   f"[{ch.a('mc_design_lo'):.4g}, {ch.a('mc_design_hi'):.4g}]; "
                   f"U_sigma A-bar {ch.a('psd_limit_increment'):.4g} vs {ch.a('mc_limit_increment'):.4g} "
                   f"[{ch.a('mc_limit_lo'):.4g}, {ch.a('mc_limit_hi'):.4g}]")
-    fig, axes = plt.subplots(2, len(items), figsize=(7.8 * len(items), 7.6), squeeze=False,
-                             sharex="col", gridspec_kw=dict(height_ratios=[3, 1.1], hspace=0.05))
-    for j, (f, k, ch) in enumerate(items):
-        ax, axr = axes[0][j], axes[1][j]
-        per_h = 3600.0 * f.airspeed_fps  # rates per ft -> per hour of flight
-        unit = ch.unit
-        _rate_points(ax, ch, "C0", per_h, 1.0)
-        s_psd, n0_psd = ch.a("psd_sigma"), ch.a("psd_n0_per_s") * 3600.0
-        s_mc, n0_mc = ch.a("mc_sigma"), ch.a("mc_n0_per_s") * 3600.0
-        rate = float(f.loads_attrs.get("design_rate_per_hour", 2e-5))
-        d_psd, d_mc = ch.a("psd_design_level"), ch.a("mc_design_level")
-        lim_psd, lim_mc = ch.a("psd_limit_increment"), ch.a("mc_limit_increment")
-        xmax = 1.08 * np.nanmax([d_psd, d_mc, lim_psd, lim_mc, ch.d("level").max()])
-        xs = np.linspace(0, xmax, 300)
-        h = []
-        h += ax.plot(xs, n0_psd * np.exp(-0.5 * (xs / s_psd) ** 2), "-", color="C1", lw=1.5,
-                     label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = psd_n0_per_s = "
-                           f"{n0_psd / 3600:.3g}/s (Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
-        # arccos(rho1) / (2 pi dt): the zero up-crossing rate of the PSD method's spectrum in a
-        # record sampled at dt, which is what counting crossings of the sampled histories estimates
-        n0_smp = ch.a("psd_n0_sampled_per_s") * 3600.0
-        if np.isfinite(n0_smp) and n0_smp > 0:
-            h += ax.plot(xs, n0_smp * np.exp(-0.5 * (xs / s_psd) ** 2), ":", color="C1", lw=1.6,
-                         label=f"PSD σ with N0 sampled at dt = psd_n0_sampled_per_s = {n0_smp / 3600:.3g}/s "
-                               f"(what the MC count estimates)")
-        h += ax.plot(xs, n0_mc * np.exp(-0.5 * (xs / s_mc) ** 2), "--", color="C0", lw=1.0,
-                     label=f"Rice with the Monte-Carlo σ = {s_mc:.4g} {unit}, N0 = {n0_mc / 3600:.3g}/s")
-        from matplotlib.lines import Line2D
-        h.append(Line2D([], [], color="C0", marker="o", ls="none", ms=4,
-                        label="Monte Carlo up-crossings (95 % CI from the between-record variance; "
-                              "x: down, ▽: none, upper bound)"))
-        h.append(ax.axhline(rate, color="k", lw=0.7, ls=":", label=f"design rate {rate:g} per hour"))
-        h += ax.plot([d_psd], [rate], "D", color="C1", ms=7, label=f"design level, PSD: {d_psd:.3f} {unit}")
-        lo, hi = ch.a("mc_design_lo"), ch.a("mc_design_hi")
-        h.append(ax.errorbar([d_mc], [rate], xerr=[[d_mc - lo], [hi - d_mc]] if np.isfinite(lo + hi) else None,
-                             fmt="o", color="C0", ms=6, capsize=4,
-                             label=f"design level, MC: {d_mc:.3f} [{lo:.3f}, {hi:.3f}] {unit}"))
-        if np.isfinite(lim_psd) and lim_psd > 0:
-            h.append(ax.axvline(lim_psd, color="C1", lw=1.2, ls="-.",
-                                label=f"limit load increment U_σ Ā, PSD: {lim_psd:.3f} {unit} "
-                                      f"(U_σ = {f.loads_attrs.get('u_sigma_fps', float('nan')):.4g} ft/s)"))
-            llo, lhi = ch.a("mc_limit_lo"), ch.a("mc_limit_hi")
-            h.append(ax.axvspan(llo, lhi, color="C0", alpha=0.15,
-                                label=f"U_σ Ā, MC: {lim_mc:.3f} [{llo:.3f}, {lhi:.3f}] {unit} (95 % CI)"))
-        ax.set_yscale("log")
-        ax.set_ylim(0.1 * rate, 30 * max(n0_psd, n0_mc))
-        ax.set_xlim(0, xmax)
-        ax.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
-        ax.set_ylabel("up-crossings of +y per hour of flight")
-        n0_line = (f"N0: PSD {n0_psd / 3600:.4g}/s, sampled at dt {n0_smp / 3600:.4g}/s, MC "
-                   f"{n0_mc / 3600:.4g} [{ch.a('mc_n0_lo') :.4g}, {ch.a('mc_n0_hi'):.4g}]/s"
-                   if np.isfinite(n0_smp) else "")
-        ax.set_title(f"{k}: {f.label}, {f.analysis.get('realizations')} × "
-                     f"{float(f.analysis.get('samples')) * f.dx_ft / f.airspeed_fps:.0f} s\n"
-                     f"Ā = {ch.a('psd_a_bar'):.4g} (PSD) vs {ch.a('mc_a_bar'):.4g} "
-                     f"[{ch.a('mc_a_bar_lo'):.4g}, {ch.a('mc_a_bar_hi'):.4g}] (MC) {unit} per ft/s"
-                     + (f"\n{n0_line}" if n0_line else ""), fontsize=9.5)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(handles=h, fontsize=7, loc="upper right")
-        ax.tick_params(labelbottom=False)
-        ax.set_xlabel("")
-        # Monte Carlo / Rice with the PSD sigma and the sampled N0: 1 where the count estimates what
-        # the PSD method predicts for a record sampled at dt; the continuous-N0 curve sits at
-        # psd_n0_per_s / psd_n0_sampled_per_s
-        lev, up = ch.d("level"), ch.d("rate_up_per_ft") * per_h
-        clo, chi = ch.d("rate_ci_lo_per_ft") * per_h, ch.d("rate_ci_hi_per_ft") * per_h
-        have_smp = bool(np.isfinite(n0_smp) and n0_smp > 0)
-        n0_ref = n0_smp if have_smp else n0_psd
-        ref = n0_ref * np.exp(-0.5 * (lev / s_psd) ** 2)
-        _ratio_points(axr, lev, up, clo, chi, ref, "C0", 0.0)
-        axr.axhline(1.0, color="C1", lw=1.4, ls=":" if have_smp else "-")
-        if have_smp:
-            axr.axhline(n0_psd / n0_smp, color="C1", lw=1.2, ls="-")
-            axr.text(0.01, 0.06, f"MC / PSD σ with the sampled N0 (dotted, 1); solid: continuous N0, "
-                                 f"psd_n0_per_s / psd_n0_sampled_per_s = {n0_psd / n0_smp:.4f}",
-                     transform=axr.transAxes, fontsize=7)
-        axr.set_ylim(0.5, 1.5)
-        axr.grid(True, alpha=0.3)
-        axr.set_ylabel("MC / PSD method\n(sampled N0)" if have_smp else "MC / PSD method", fontsize=8.5)
-        axr.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
-    desc = str(items[0][0].loads_attrs.get("description", ""))
-    if len(desc) > 170:
-        desc = desc[:167] + "..."
-    fig.suptitle("Load exceedance, Monte Carlo vs the PSD method of CS-25.341(b)\n" + desc, fontsize=9)
-    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.85, wspace=0.15)
+    cell_w, cell_h = 7.6, 8.4
+    ncol, nrow = len(have), len(outputs)
+    fig = _figure(cell_w * ncol, cell_h * nrow + 0.9)
+    outer = fig.add_gridspec(nrow, ncol)
+    for j, (f, outs) in enumerate(have):
+        for i, k in enumerate(outputs):
+            if k not in outs:
+                na = fig.add_subplot(outer[i, j])
+                na.set_axis_off()
+                na.text(0.5, 0.5, f"{os.path.basename(f.path)} has no {k}", ha="center",
+                        transform=na.transAxes)
+                continue
+            _loads_cell(fig, outer[i, j], f, k, f.loads[k], cell_w)
+    desc = str(have[0][0].loads_attrs.get("description", ""))
+    fig.suptitle(_wrap("Load exceedance, Monte Carlo vs the PSD method of CS-25.341(b)\n" + desc,
+                       cell_w * ncol - 0.3, 9.5), fontsize=9.5)
     return _save(fig, out_dir, name)
+
+
+def _loads_cell(fig, slot, f, k, ch, cell_w):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    inner = slot.subgridspec(3, 1, height_ratios=[3, 1.1, 0.01])
+    ax = fig.add_subplot(inner[0])
+    axr = fig.add_subplot(inner[1], sharex=ax)
+    per_h = 3600.0 * f.airspeed_fps  # rates per ft -> per hour of flight
+    unit = ch.unit
+    _rate_points(ax, ch, "C0", per_h, 1.0)
+    s_psd, n0_psd = ch.a("psd_sigma"), ch.a("psd_n0_per_s") * 3600.0
+    s_mc, n0_mc = ch.a("mc_sigma"), ch.a("mc_n0_per_s") * 3600.0
+    rate = float(f.loads_attrs.get("design_rate_per_hour", 2e-5))
+    d_psd, d_mc = ch.a("psd_design_level"), ch.a("mc_design_level")
+    lim_psd, lim_mc = ch.a("psd_limit_increment"), ch.a("mc_limit_increment")
+    xmax = 1.08 * np.nanmax([d_psd, d_mc, lim_psd, lim_mc, ch.d("level").max()])
+    xs = np.linspace(0, xmax, 300)
+    h = []
+    h += ax.plot(xs, n0_psd * np.exp(-0.5 * (xs / s_psd) ** 2), "-", color="C1", lw=1.5,
+                 label=f"PSD method: Rice with σ = {s_psd:.4g} {unit}, N0 = {n0_psd / 3600:.4g}/s "
+                       f"(psd_n0_per_s, Ω ≤ {ch.a('psd_omega_max_rad_s'):.3g} rad/s)")
+    # arccos(rho1) / (2 pi dt): the zero up-crossing rate of the PSD method's spectrum in a record
+    # sampled at dt, which is what counting crossings of the sampled histories estimates
+    n0_smp = ch.a("psd_n0_sampled_per_s") * 3600.0
+    have_smp = bool(np.isfinite(n0_smp) and n0_smp > 0)
+    if have_smp:
+        h += ax.plot(xs, n0_smp * np.exp(-0.5 * (xs / s_psd) ** 2), ":", color="C1", lw=1.6,
+                     label=f"PSD σ with N0 sampled at dt = {n0_smp / 3600:.4g}/s "
+                           f"(psd_n0_sampled_per_s: what the count estimates)")
+    h += ax.plot(xs, n0_mc * np.exp(-0.5 * (xs / s_mc) ** 2), "--", color="C0", lw=1.0,
+                 label=f"Rice with the Monte-Carlo σ = {s_mc:.4g} {unit}, N0 = {n0_mc / 3600:.4g}/s")
+    h.append(Line2D([], [], color="C0", marker="o", ls="none", ms=4,
+                    label="Monte Carlo up-crossings, 95 % CI from the between-record variance "
+                          "(×: down-crossings, ▽: none, upper bound)"))
+    h.append(ax.axhline(rate, color="k", lw=0.7, ls=":", label=f"design rate {rate:g} per hour"))
+    h += ax.plot([d_psd], [rate], "D", color="C1", ms=7, label=f"design level, PSD: {d_psd:.4g} {unit}")
+    lo, hi = ch.a("mc_design_lo"), ch.a("mc_design_hi")
+    ax.errorbar([d_mc], [rate], xerr=[[d_mc - lo], [hi - d_mc]] if np.isfinite(lo + hi) else None,
+                fmt="o", color="C0", ms=6, capsize=4)
+    h.append(Line2D([], [], color="C0", marker="o", ms=6, ls="none",
+                    label=f"design level, MC: {d_mc:.4g} [{lo:.4g}, {hi:.4g}] {unit}"))
+    if np.isfinite(lim_psd) and lim_psd > 0:
+        h.append(ax.axvline(lim_psd, color="C1", lw=1.2, ls="-.",
+                            label=f"limit load increment U_σ Ā, PSD: {lim_psd:.4g} {unit} "
+                                  f"(U_σ = {f.loads_attrs.get('u_sigma_fps', float('nan')):.4g} ft/s)"))
+        llo, lhi = ch.a("mc_limit_lo"), ch.a("mc_limit_hi")
+        ax.axvspan(llo, lhi, color="C0", alpha=0.15)
+        h.append(Patch(color="C0", alpha=0.15,
+                       label=f"U_σ Ā, MC: {lim_mc:.4g} [{llo:.4g}, {lhi:.4g}] {unit} (95 % CI)"))
+    ax.set_yscale("log")
+    ax.set_ylim(0.1 * rate, 30 * max(n0_psd, n0_mc))
+    ax.set_xlim(0, xmax)
+    ax.set_ylabel("up-crossings of +y per hour of flight")
+    n0_line = (f"N0: PSD {n0_psd / 3600:.4g}/s, sampled at dt {n0_smp / 3600:.4g}/s, MC "
+               f"{n0_mc / 3600:.4g} [{ch.a('mc_n0_lo'):.4g}, {ch.a('mc_n0_hi'):.4g}]/s" if have_smp else "")
+    ax.set_title(_wrap(f"{k} [{unit}]: {f.label} ({os.path.basename(f.path)}), "
+                       f"{f.analysis.get('realizations')} × "
+                       f"{float(f.analysis.get('samples')) * f.dx_ft / f.airspeed_fps:.0f} s\n"
+                       f"Ā = {ch.a('psd_a_bar'):.4g} (PSD) vs {ch.a('mc_a_bar'):.4g} "
+                       f"[{ch.a('mc_a_bar_lo'):.4g}, {ch.a('mc_a_bar_hi'):.4g}] (MC) {unit} per ft/s"
+                       + (f"\n{n0_line}" if n0_line else ""), cell_w - 0.4, 9.5), fontsize=9.5)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.tick_params(labelbottom=False)
+    # Monte Carlo / Rice with the PSD sigma and the sampled N0: 1 where the count estimates what
+    # the PSD method predicts for a record sampled at dt; the continuous-N0 curve sits at
+    # psd_n0_per_s / psd_n0_sampled_per_s
+    lev, up = ch.d("level"), ch.d("rate_up_per_ft") * per_h
+    clo, chi = ch.d("rate_ci_lo_per_ft") * per_h, ch.d("rate_ci_hi_per_ft") * per_h
+    n0_ref = n0_smp if have_smp else n0_psd
+    ref = n0_ref * np.exp(-0.5 * (lev / s_psd) ** 2)
+    _ratio_points(axr, lev, up, clo, chi, ref, "C0", 0.0)
+    axr.axhline(1.0, color="C1", lw=1.4, ls=":" if have_smp else "-")
+    if have_smp:
+        axr.axhline(n0_psd / n0_smp, color="C1", lw=1.2, ls="-")
+        h.append(Line2D([], [], color="C1", lw=1.2,
+                        label=f"lower panel: the continuous-N0 curve, psd_n0_per_s / "
+                              f"psd_n0_sampled_per_s = {n0_psd / n0_smp:.4f}"))
+    axr.set_ylim(0.5, 1.5)
+    axr.grid(True, alpha=0.3)
+    axr.set_ylabel("MC / PSD method\n(sampled N0)" if have_smp else "MC / PSD method", fontsize=8.5)
+    axr.set_xlabel(f"{k} level y [{unit}]  (incremental, about 1 g flight)")
+    _legend_axes(fig, inner[2], h, [_wrap(x.get_label(), cell_w / 2 - 0.7, 7.5) for x in h], 2, 7.5)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -969,7 +1167,8 @@ def fig_discrete_gust(g, out_dir):
                                                                key=lambda k: (k != "delta_nz", k))]
     if not rows:
         return _skip(name, "no sweep in the file")
-    fig, axes = plt.subplots(len(rows), 2, figsize=(11, 3.2 * len(rows)), squeeze=False)
+    fig = _figure(11, 3.3 * len(rows) + 0.5)
+    axes = fig.subplots(len(rows), 2, squeeze=False)
     r = g.root
     fig.suptitle(f"Discrete gusts, CS-25.341(a): h = {r.get('altitude_ft', 0):.0f} ft, "
                  f"V = {r.get('airspeed_fps', 0):.0f} ft/s TAS, U_ref = {r.get('u_ref_eas_fps', 0):.4g} "
@@ -985,7 +1184,6 @@ def fig_discrete_gust(g, out_dir):
         c = g.critical.get((d, o))
         if c:
             a = c["attrs"]
-            ax.axvline(a["gradient_ft"], color="0.4", lw=0.8, ls=":")
             ax.plot([a["gradient_ft"]], [a["increment"]], "k*", ms=10,
                     label=f"critical H = {a['gradient_ft']:.1f} ft, {a['increment']:.4g} {unit}")
             design = (f", design 1 g +/- {a['increment']:.4g}: {a['design_pos']:.4g} / {a['design_neg']:.4g} g"
@@ -1014,8 +1212,11 @@ def fig_discrete_gust(g, out_dir):
             ax.grid(True, alpha=0.3)
             lines = ax.get_lines() + ax2.get_lines()
             ax.legend(lines, [ln.get_label() for ln in lines], fontsize=8, loc="upper right")
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return _save(fig, out_dir, name)
+
+
+FIGURES = ("spectra", "histories", "sample-hold", "beal", "psd", "exceedance", "loads",
+           "discrete-gust")
 
 
 def main(argv=None):
@@ -1034,32 +1235,66 @@ def main(argv=None):
                         "in the paper)")
     p.add_argument("--exceedance-components", default="u,w", metavar="LIST",
                    help="components of the exceedance figure, comma-separated (default u,w)")
+    p.add_argument("--exceedance-rate", choices=("ft", "hour"), default="ft",
+                   help="exceedance.png rates per ft of path (default) or per hour of flight "
+                        "(per ft x V x 3600 s/h)")
+    p.add_argument("--exceedance-levels", choices=("sigma", "physical"), default="sigma",
+                   help="exceedance.png levels as multiples of sigma (default) or in the "
+                        "component's unit (ft/s, rad/s)")
+    p.add_argument("--figures", default="all", metavar="LIST",
+                   help="figures to draw, comma-separated, from " + ",".join(FIGURES) +
+                        " (default all)")
+    p.add_argument("--check-layout", action="store_true",
+                   help="exit with status 3 when a figure has a text outside its canvas or a "
+                        "legend over its data (without it they are reported on stderr only)")
     p.add_argument("--dpi", type=int, default=100)
     args = p.parse_args(argv)
     global DPI
     DPI = args.dpi
+    chosen = set(FIGURES) if args.figures.strip() == "all" else \
+        {x.strip() for x in args.figures.split(",") if x.strip()}
+    unknown = sorted(chosen - set(FIGURES))
+    if unknown or not chosen:
+        print(f"plot_gustmc.py: error: --figures {args.figures!r}: unknown {', '.join(unknown) or 'empty'}; "
+              f"allowed: all or a list of {', '.join(FIGURES)}", file=sys.stderr)
+        return 2
+    del LAYOUT_FAILURES[:]
     try:
         gusts = [DiscreteGustFile(p) for p in args.files if file_format(p) == "gustmc-discrete-gust"]
         files = [GustFile(p) for p in args.files if file_format(p) != "gustmc-discrete-gust"]
         os.makedirs(args.out, exist_ok=True)
-        for g in gusts:
-            fig_discrete_gust(g, args.out)
-        if not files:
-            return 0
-        for f in files:
-            print(f"read {f.path}: {f.describe()}")
-        fig_spectra(files, args.out)
-        fig_histories(files, args.out, args.history_ft)
-        fig_sample_hold(files, args.out)
-        fig_beal(args.beal_csv, args.out)
-        for f in files:
-            fig_psd(f, args.out)
-        fig_exceedance(files, args.out, [c.strip() for c in args.exceedance_components.split(",")
-                                         if c.strip()])
-        fig_loads(files, args.out)
+        if "discrete-gust" in chosen:
+            for g in gusts:
+                fig_discrete_gust(g, args.out)
+        if files:
+            for f in files:
+                print(f"read {f.path}: {f.describe()}")
+            if "spectra" in chosen:
+                fig_spectra(files, args.out)
+            if "histories" in chosen:
+                fig_histories(files, args.out, args.history_ft)
+            if "sample-hold" in chosen:
+                fig_sample_hold(files, args.out)
+            if "beal" in chosen:
+                fig_beal(args.beal_csv, args.out)
+            if "psd" in chosen:
+                for f in files:
+                    fig_psd(f, args.out)
+            if "exceedance" in chosen:
+                fig_exceedance(files, args.out, [c.strip() for c in args.exceedance_components.split(",")
+                                                 if c.strip()],
+                               per_hour=args.exceedance_rate == "hour",
+                               physical=args.exceedance_levels == "physical")
+            if "loads" in chosen:
+                fig_loads(files, args.out)
     except UsageError as e:
         print(f"plot_gustmc.py: error: {e}", file=sys.stderr)
         return 2
+    if LAYOUT_FAILURES:
+        print(f"plot_gustmc.py: layout problems in {', '.join(LAYOUT_FAILURES)} (see above)",
+              file=sys.stderr)
+        if args.check_layout:
+            return 3
     return 0
 
 

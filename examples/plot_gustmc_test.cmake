@@ -3,9 +3,14 @@
 # checks that each PNG is a non-empty PNG and that the datasets of the current /analysis layout
 # reached them (psd_expected, rate_sos_per_ft, the loads output pitch_rate, psd_n0_sampled_per_s:
 # the script prints what it draws); also checks the script's clear errors for a file
-# without /analysis and for a file that is not HDF5. Prints "SKIP:" (the test's
+# without /analysis and for a file that is not HDF5. Every figure passes the layout check
+# (--check-layout: no text outside the canvas, no legend over the data; the check itself is shown
+# to fail clipped figures by plot_gustmc_layout_test.py, run first); a second run draws a chosen
+# subset (--figures) from one file, with the single-file spectra figure and exceedance per hour
+# against levels in ft/s. Prints "SKIP:" (the test's
 # SKIP_REGULAR_EXPRESSION) when no python3 with numpy, h5py and matplotlib is found.
 #   cmake -DGUSTMC=<gustmc binary> -DSCRIPT=<plot_gustmc.py> -DWORK=<scratch dir>
+#         [-DLAYOUT_TEST=<plot_gustmc_layout_test.py>]
 #         "-DPYTHONS=<candidate interpreters, separated by |>" -P plot_gustmc_test.cmake
 cmake_minimum_required(VERSION 3.20)
 foreach(v GUSTMC SCRIPT WORK PYTHONS)
@@ -82,7 +87,13 @@ file(WRITE "${WORK}/beal.txt" [=[
 | exact-simd fp32 (SIMD) | - | 0.060 | 94.0 % | 1e-05 % | [1e-05, 1e-05] % |
 ]=])
 
-run_checked("plot_gustmc.py" "${python}" "${SCRIPT}" vk.h5 dryden.h5 gusts.h5 --out figs --beal-csv beal.txt)
+if(DEFINED LAYOUT_TEST)
+  run_checked("plot_gustmc_layout_test.py" "${python}" "${LAYOUT_TEST}")
+  message(STATUS "${last_output}")
+endif()
+
+run_checked("plot_gustmc.py" "${python}" "${SCRIPT}" vk.h5 dryden.h5 gusts.h5 --out figs --beal-csv beal.txt
+            --check-layout)
 message(STATUS "${last_output}")
 foreach(png fig1_6_spectra fig5_histories fig7_sample_hold fig2_4_beal_tradeoff psd_vk psd_dryden
             exceedance loads_exceedance discrete_gust_gusts)
@@ -107,12 +118,32 @@ set(expect
     "u [|] [^|\n]*sos-[a-z-]+ K = 100 [|] 0 [^|\n]* [|] [0-9]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+ [|] [0-9.]+"
     "dryden.h5 delta_nz [[]g[]]: sigma [^\n]*sampled [0-9.]+/s"
     "vk.h5 pitch_rate [[]rad/s[]]: sigma"
-    "vertical delta_nz [[]g[]]: critical H [0-9.]+ ft, U_ds [0-9.]+ ft/s TAS, increment [0-9.]+, design 1 g")
+    "vertical delta_nz [[]g[]]: critical H [0-9.]+ ft, U_ds [0-9.]+ ft/s TAS, increment [0-9.]+, design 1 g"
+    "loads_exceedance.png: panels vk.h5 delta_nz, vk.h5 pitch_rate, dryden.h5 delta_nz, dryden.h5 pitch_rate")
 foreach(re IN LISTS expect)
   if(NOT last_output MATCHES "${re}")
     message(FATAL_ERROR "plot_gustmc.py output lacks /${re}/:\n${last_output}")
   endif()
 endforeach()
+
+# A chosen subset from one file: the one-panel spectra figure (whose title once ran off the
+# canvas), exceedance per hour against levels in ft/s, the loads of one file; nothing else.
+run_checked("plot_gustmc.py --figures" "${python}" "${SCRIPT}" vk.h5 --out figs_one --check-layout
+            --figures spectra,exceedance,loads --exceedance-rate hour --exceedance-levels physical)
+file(GLOB drawn RELATIVE "${WORK}/figs_one" "${WORK}/figs_one/*.png")
+list(SORT drawn)
+if(NOT drawn STREQUAL "exceedance.png;fig1_6_spectra.png;loads_exceedance.png")
+  message(FATAL_ERROR "--figures spectra,exceedance,loads drew [${drawn}]:\n${last_output}")
+endif()
+if(NOT last_output MATCHES "note fig1_6_spectra.png: no Dryden" OR
+   NOT last_output MATCHES "loads_exceedance.png: panels vk.h5 delta_nz, vk.h5 pitch_rate\n")
+  message(FATAL_ERROR "single-file run: unexpected output:\n${last_output}")
+endif()
+execute_process(COMMAND "${python}" "${SCRIPT}" vk.h5 --out figs2 --figures spectra,psdd
+                WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "--figures 'spectra,psdd': unknown psdd; allowed: all or a list of spectra")
+  message(FATAL_ERROR "--figures with an unknown name: expected exit 2 and the list, got ${rc}:\n${out}${err}")
+endif()
 
 # The clear errors: exit status 2 and a message that says what to do.
 execute_process(COMMAND "${python}" "${SCRIPT}" bare.h5 --out figs2 WORKING_DIRECTORY "${WORK}"
@@ -125,4 +156,4 @@ execute_process(COMMAND "${python}" "${SCRIPT}" beal.txt --out figs2 WORKING_DIR
 if(NOT rc EQUAL 2 OR NOT err MATCHES "cannot be opened as an HDF5 file")
   message(FATAL_ERROR "non-HDF5 file: expected exit 2 and the message, got ${rc}:\n${out}${err}")
 endif()
-message(STATUS "plot_gustmc: 9 figures drawn, psd_expected / rate_sos_per_ft / pitch_rate / sampled N0 / the critical gusts used, both error messages checked")
+message(STATUS "plot_gustmc: 9 figures drawn with a clean layout, psd_expected / rate_sos_per_ft / every loads output / sampled N0 / the critical gusts used, a chosen subset per hour in ft/s, the error messages checked")
