@@ -587,8 +587,8 @@ def fig_sample_hold(files, out_dir):
     a2.loglog(oml, np.where(ratio > 1e-7, ratio, np.nan), lw=1.8, label="Eq. 25 / Eq. 26, Dx = 10 ft")
     r05 = float(phi(np.array([0.05]), 10.0)[0] / (10.0 / math.pi))
     a2.plot([0.05], [r05], "o", color="C0")
-    a2.annotate(f"Ω = 0.05 rad/ft: Eq. 25 is {100 * (1 - r05):.1f} % below Eq. 26 (paper: about 2 %)",
-                (0.05, r05), (1.2e-5, 0.03), fontsize=8, arrowprops=dict(arrowstyle="->", lw=0.6))
+    a2.annotate(f"Ω = 0.05 rad/ft: Eq. 25 is {100 * (1 - r05):.1f} %\nbelow Eq. 26 (paper: about 2 %)",
+                (0.05, r05), (1.2e-5, 0.01), fontsize=8, arrowprops=dict(arrowstyle="->", lw=0.6))
     if dr is not None:
         paper = {"u": 1.3e-4, "w": 3.9e-4}  # Beal p. 135, L = 1750 ft
         for c, ls, col in (("u", "--", "C1"), ("w", "-.", "C2")):

@@ -29,6 +29,8 @@ done
 taskset -c 0 "$B/bench/beal_tradeoff" 15 5 > "$W/beal_tradeoff.txt"
 cp "$W/beal_tradeoff.txt" docs/figures/beal_tradeoff.txt  # what fig2_4 was drawn from
 # the numbers the figures show (bins inside the chi-square band, Monte Carlo / prediction ratios,
-# the PSD method vs Monte Carlo for every loads output) go to plot_gustmc.txt beside them
+# the PSD method vs Monte Carlo for every loads output) go to plot_gustmc.txt beside them;
+# --check-layout fails on a text outside its canvas or a legend over the data
 "$PY" examples/plot_gustmc.py "$W/vk.h5" "$W/dryden.h5" "$W/vk_k16.h5" --out docs/figures \
-      --beal-csv "$W/beal_tradeoff.txt" --exceedance-components u,w | tee docs/figures/plot_gustmc.txt
+      --beal-csv "$W/beal_tradeoff.txt" --exceedance-components u,w --check-layout |
+  tee docs/figures/plot_gustmc.txt
