@@ -972,9 +972,14 @@ def fig_exceedance(files, out_dir, components, per_hour=False, physical=False):
                     continue
                 se_rel = ch.d("up_count_se")[j] / ch.d("up")[j] if ch.d("up_count_se") is not None \
                     and ch.d("up")[j] > 0 else float("nan")
+                # per hour of flight: /analysis rate_up_per_hour where the file has it (written
+                # since it was added to version 1), else per ft x V x 3600 s/h
+                ph = ch.d("rate_up_per_hour")
+                n_h = ph[j] if ph is not None else ch.d("rate_up_per_ft")[j] * f.airspeed_fps * 3600.0
                 table.append((c, f.label, h, int(ch.d("up")[j]), se_rel, r_gauss[j],
                               r_own[j] if sos is not None else float("nan"),
-                              (1 + ch.d("sos_rate_error")[j]) if sos is not None else float("nan")))
+                              (1 + ch.d("sos_rate_error")[j]) if sos is not None else float("nan"),
+                              ch.d("level")[j], ch.unit or "ft/s", n_h))
         ax.set_yscale("log")
         if ymin:
             ax.set_ylim(bottom=0.3 * min(ymin), top=3 * max(ymax))
@@ -1013,9 +1018,10 @@ def fig_exceedance(files, out_dir, components, per_hour=False, physical=False):
                  [_wrap(t, cell_w * ncol / 2 - 0.8, 7.5) for t, _ in styles], 2, 7.5)
     if table:
         print(f"{name}: component | file | level | up-crossings | se/count | MC/sampled Gaussian | "
-              f"MC/SoS prediction | SoS prediction/Gaussian")
-        for c, lab, h, n, se, rg, ro, rs in table:
-            print(f"  {c} | {lab} | {h:g} σ | {n} | {se:.4f} | {rg:.4f} | {ro:.4f} | {rs:.4f}")
+              f"MC/SoS prediction | SoS prediction/Gaussian | level y | MC up-crossings per hour")
+        for c, lab, h, n, se, rg, ro, rs, y, unit, n_h in table:
+            print(f"  {c} | {lab} | {h:g} σ | {n} | {se:.4f} | {rg:.4f} | {ro:.4f} | {rs:.4f} | "
+                  f"{y:.4g} {unit} | {n_h:.4g}/h")
     fig.suptitle(_wrap("Level-crossing exceedance curves  ·  " +
                        "; ".join(f"{f.label}: {f.analysis.get('realizations')} × "
                                  f"{float(f.analysis.get('samples')) * f.dx_ft:,.0f} ft" for f in files),

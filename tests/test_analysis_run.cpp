@@ -4,6 +4,8 @@
 // bad input gets one clear message.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -84,6 +86,45 @@ TEST(AnalysisRun, InSituEqualsAnalyzeOfTheStoredFile) {
     EXPECT_EQ(f.attr_double("/analysis/w", "sigma_hat"), r.analysis->channels[1].sigma_hat);
     EXPECT_EQ(f.read_doubles("/analysis/loads/delta_nz/psd_hat"), r.analysis->channels[2].psd_hat);
     EXPECT_TRUE(f.has_attribute("/analysis/loads/delta_nz", "psd_a_bar"));
+    // Exceedance per hour of flight (per ft x V x 3600 s/h) and levels in each channel's unit
+    // (level = level_sigma x sigma_generated), for a gust component and a load.
+    const double V = f.attr_double("/analysis", "airspeed_fps");
+    for (const char* ch : {"/analysis/w", "/analysis/loads/delta_nz"}) {
+      SCOPED_TRACE(ch);
+      const std::string g = ch;
+      const double sigma = f.attr_double(g, "sigma_generated");
+      EXPECT_EQ(f.attr_string(g + "/level", "units"), f.attr_string(g, "unit"));
+      const auto level = f.read_doubles(g + "/level"), level_sigma = f.read_doubles(g + "/level_sigma");
+      ASSERT_EQ(level_sigma.size(), level.size());
+      for (std::size_t i = 0; i < level.size(); ++i)
+        EXPECT_NEAR(level_sigma[i] * sigma, level[i], 1e-12 * (1 + level[i]));
+      EXPECT_DOUBLE_EQ(level_sigma[2], 1.0);  // analysis.levels_sigma: 0, 0.5, 1, ...
+      for (const char* r : {"rate_up", "rate_down", "rate_ci_lo", "rate_ci_hi", "rate_rice",
+                            "rate_discrete"}) {
+        SCOPED_TRACE(r);
+        const auto per_ft = f.read_doubles(g + "/" + r + "_per_ft");
+        const auto per_h = f.read_doubles(g + "/" + r + "_per_hour");
+        ASSERT_EQ(per_h.size(), per_ft.size());
+        for (std::size_t i = 0; i < per_ft.size(); ++i)
+          EXPECT_NEAR(per_h[i], per_ft[i] * V * 3600.0, 1e-12 * per_h[i]);
+      }
+      EXPECT_GT(f.read_doubles(g + "/rate_up_per_hour")[0], 1000.0);  // N0 of order 1/s
+    }
+  }
+  {  // the table: up-crossings per hour at 1-4 sigma, the levels in each channel's unit
+    const std::string t = format_analysis_table(*r.analysis);
+    EXPECT_NE(t.find("up-crossings of +y per hour of flight"), std::string::npos) << t;
+    const ChannelResult& w = r.analysis->channels[1];
+    std::size_t k1 = 0;
+    while (k1 < w.levels.size() && std::fabs(w.levels[k1] / w.model.sigma_expected - 1.0) > 1e-9) ++k1;
+    ASSERT_LT(k1, w.levels.size());
+    char cell[64];
+    std::snprintf(cell, sizeof cell, " %9.4g %9.4g", w.levels[k1],
+                  w.rate_up_per_ft[k1] * r.analysis->airspeed_fps * 3600.0);
+    const std::size_t row = t.find("\n  w ", t.find("up-crossings of +y per hour of flight"));
+    ASSERT_NE(row, std::string::npos) << t;
+    const std::string line = t.substr(row + 1, t.find('\n', row + 1) - row - 1);
+    EXPECT_NE(line.find(std::string(" ft/s ") + " " + cell), std::string::npos) << line << "\n" << cell;
   }
   // Analysed again from the file, read in blocks of 24 (the run made blocks of 16).
   const FileAnalysis fa = analyze_ensemble_file(dir / "a.h5", {}, 24);

@@ -1,7 +1,10 @@
 // format_analysis_table: the short table `gustmc run` and `gustmc analyze` print.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "gustmc/analysis_results.hpp"
 
@@ -37,6 +40,51 @@ std::string format_analysis_table(const AnalysisResults& r) {
   o << "  (sigma_gen: the variance the generator is built to produce; N0_Rice: Rice's N0 over "
        "[0, band] of the spectrum; N3/Rice: up-crossings of +3 sigma counted / the sampled-Gaussian "
        "prediction)\n";
+  {  // exceedance per hour of flight at levels in each channel's unit (y = k sigma_gen)
+    const double per_hour = r.airspeed_fps * 3600.0;  // per ft x ft/s x 3600 s/h
+    auto index_of = [](const ChannelResult& c, double k) -> std::ptrdiff_t {
+      for (std::size_t i = 0; i < c.levels.size(); ++i)
+        if (std::fabs(c.levels[i] / c.model.sigma_expected - k) < 1e-9) return std::ptrdiff_t(i);
+      return -1;
+    };
+    std::vector<double> ks;
+    for (double k : {1.0, 2.0, 3.0, 4.0})
+      for (const ChannelResult& c : r.channels)
+        if (index_of(c, k) >= 0) {
+          ks.push_back(k);
+          break;
+        }
+    if (!ks.empty()) {
+      std::snprintf(b, sizeof b,
+                    "  exceedance: up-crossings of +y per hour of flight (N/h, counted; V = %g ft/s) "
+                    "at y = k sigma_gen in each channel's unit\n",
+                    r.airspeed_fps);
+      o << b;
+      int name_w = 9;  // the longest channel name
+      for (const ChannelResult& c : r.channels) name_w = std::max(name_w, int(c.model.name.size()));
+      std::snprintf(b, sizeof b, "  %-*s %-6s", name_w, "channel", "unit");
+      std::string head = b;
+      for (double k : ks) {
+        std::snprintf(b, sizeof b, " %9s %9s", ("y(" + std::to_string(int(k)) + " sig)").c_str(), "N/h");
+        head += b;
+      }
+      o << head << "\n";
+      for (const ChannelResult& c : r.channels) {
+        std::snprintf(b, sizeof b, "  %-*s %-6s", name_w, c.model.name.c_str(), c.model.unit.c_str());
+        std::string line = b;
+        for (double k : ks) {
+          const std::ptrdiff_t i = index_of(c, k);
+          if (i < 0)
+            std::snprintf(b, sizeof b, " %9s %9s", "-", "-");
+          else
+            std::snprintf(b, sizeof b, " %9.4g %9.4g", c.levels[std::size_t(i)],
+                          c.rate_up_per_ft[std::size_t(i)] * per_hour);
+          line += b;
+        }
+        o << line << "\n";
+      }
+    }
+  }
   {  // the SoS tail warning once for all channels that carry it
     std::string names;
     const ChannelResult* first = nullptr;

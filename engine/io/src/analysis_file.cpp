@@ -63,7 +63,14 @@ void write_channel(hid_t group, const ChannelResult& c, double airspeed_fps) {
   vec("lag_ft", c.lag_ft);
   vec("acov_hat", c.acov_hat);
   vec("acov_target", c.acov_target);
-  vec("level", c.levels);
+  vec("level", c.levels);  // y in the channel's unit: level_sigma x sigma_generated
+  {
+    Handle level(H5Dopen2(group, "level", H5P_DEFAULT), H5Dclose);
+    put(level.get(), "units", m.unit);
+  }
+  std::vector<double> level_sigma(c.levels);
+  for (double& y : level_sigma) y /= m.sigma_expected;
+  vec("level_sigma", level_sigma);
   vec("up", c.up);
   vec("down", c.down);
   vec("rate_up_per_ft", c.rate_up_per_ft);
@@ -75,6 +82,17 @@ void write_channel(hid_t group, const ChannelResult& c, double airspeed_fps) {
   };
   vec("rate_up_per_s", per_s(c.rate_up_per_ft));
   vec("rate_down_per_s", per_s(c.rate_down_per_ft));
+  auto per_hour = [&](const std::vector<double>& v) {
+    std::vector<double> o(v);
+    for (double& x : o) x *= airspeed_fps * 3600.0;  // per ft x ft/s x 3600 s/h = per hour of flight
+    return o;
+  };
+  vec("rate_up_per_hour", per_hour(c.rate_up_per_ft));
+  vec("rate_down_per_hour", per_hour(c.rate_down_per_ft));
+  vec("rate_ci_lo_per_hour", per_hour(c.rate_ci_lo_per_ft));
+  vec("rate_ci_hi_per_hour", per_hour(c.rate_ci_hi_per_ft));
+  vec("rate_rice_per_hour", per_hour(c.rate_rice_per_ft));
+  vec("rate_discrete_per_hour", per_hour(c.rate_discrete_per_ft));
   vec("rate_ci_lo_per_ft", c.rate_ci_lo_per_ft);
   vec("rate_ci_hi_per_ft", c.rate_ci_hi_per_ft);
   vec("up_count_se", c.up_count_se);
@@ -87,6 +105,7 @@ void write_channel(hid_t group, const ChannelResult& c, double airspeed_fps) {
   if (!c.sos_rate_error.empty()) {
     vec("sos_rate_error", c.sos_rate_error);
     vec("rate_sos_per_ft", c.rate_sos_per_ft);
+    vec("rate_sos_per_hour", per_hour(c.rate_sos_per_ft));
     put(group, "sos_derivative_ratio", c.sos_derivative_ratio);
   }
   vec("record_max", c.record_max);
@@ -132,7 +151,8 @@ void write_analysis_group(std::int64_t file_id, const AnalysisResults& r, const 
   put(top.get(), "flight_length_ft", r.flight_length_ft);
   put(top.get(), "crossings",
       std::string("up: x_k < y <= x_{k+1} at +level; down: x_k > -y >= x_{k+1} at -level; rates "
-                  "per ft of path (per s = per ft x airspeed_fps)"));
+                  "per ft of path (per s = per ft x airspeed_fps, per hour = per s x 3600); level "
+                  "in each channel's unit = level_sigma x sigma_generated"));
   Handle loads;
   if (r.loads_model) {
     loads = h5::create_group(top.get(), "loads", kField);
