@@ -119,8 +119,8 @@ TEST(AnalysisRun, InSituEqualsAnalyzeOfTheStoredFile) {
     while (k1 < w.levels.size() && std::fabs(w.levels[k1] / w.model.sigma_expected - 1.0) > 1e-9) ++k1;
     ASSERT_LT(k1, w.levels.size());
     char cell[64];
-    std::snprintf(cell, sizeof cell, " %9.4g %9.4g", w.levels[k1],
-                  w.rate_up_per_ft[k1] * r.analysis->airspeed_fps * 3600.0);
+    const double n_h = w.rate_up_per_ft[k1] * r.analysis->airspeed_fps * 3600.0;
+    std::snprintf(cell, sizeof cell, n_h >= 1e4 ? " %9.4g %9.0f" : " %9.4g %9.4g", w.levels[k1], n_h);
     const std::size_t row = t.find("\n  w ", t.find("up-crossings of +y per hour of flight"));
     ASSERT_NE(row, std::string::npos) << t;
     const std::string line = t.substr(row + 1, t.find('\n', row + 1) - row - 1);

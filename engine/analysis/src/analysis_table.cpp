@@ -76,9 +76,11 @@ std::string format_analysis_table(const AnalysisResults& r) {
           const std::ptrdiff_t i = index_of(c, k);
           if (i < 0)
             std::snprintf(b, sizeof b, " %9s %9s", "-", "-");
-          else
-            std::snprintf(b, sizeof b, " %9.4g %9.4g", c.levels[std::size_t(i)],
-                          c.rate_up_per_ft[std::size_t(i)] * per_hour);
+          else {
+            const double n_h = c.rate_up_per_ft[std::size_t(i)] * per_hour;
+            std::snprintf(b, sizeof b, n_h >= 1e4 && n_h < 1e9 ? " %9.4g %9.0f" : " %9.4g %9.4g",
+                          c.levels[std::size_t(i)], n_h);
+          }
           line += b;
         }
         o << line << "\n";
