@@ -404,11 +404,29 @@ LAYOUT_FAILURES = []  # the figures of this run with a layout problem
 
 
 def _wrap(text, width_in, fontsize):
-    """`text` wrapped to lines of about width_in inches at fontsize pt (DejaVu Sans averages
-    about 0.55 em per character; 0.6 leaves a margin); its own line breaks are kept."""
-    import textwrap
-    chars = max(20, int(width_in * 72.0 / (0.6 * fontsize)))
-    return "\n".join(textwrap.fill(line, chars) if line else "" for line in text.split("\n"))
+    """`text` wrapped at spaces to lines at most width_in inches wide at fontsize pt (measured
+    with the Agg renderer, in the default font); its own line breaks are kept."""
+    from matplotlib.backends.backend_agg import RendererAgg
+    from matplotlib.font_manager import FontProperties
+    renderer = RendererAgg(10, 10, 72)  # 72 dpi: widths in points
+    font = FontProperties(size=fontsize)
+    limit = width_in * 72.0
+
+    def width(s_):
+        return renderer.get_text_width_height_descent(s_, font, ismath=False)[0]
+
+    out = []
+    for para in text.split("\n"):
+        line = ""
+        for word in para.split(" "):
+            trial = word if not line else line + " " + word
+            if line and width(trial) > limit:
+                out.append(line)
+                line = word
+            else:
+                line = trial
+        out.append(line)
+    return "\n".join(out)
 
 
 def _figure(width_in, height_in):
