@@ -387,8 +387,6 @@ def layout_problems(fig):
     for leg in legends:
         b = leg.get_window_extent(renderer)
         for artist, p in samples:
-            if artist in getattr(leg, "legend_handles", getattr(leg, "legendHandles", [])):
-                continue
             hit = (p[:, 0] > b.x0) & (p[:, 0] < b.x1) & (p[:, 1] > b.y0) & (p[:, 1] < b.y1)
             n = int(hit.sum())
             if n >= 2 and n > LEGEND_COVER_LIMIT * len(p):
