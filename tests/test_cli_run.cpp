@@ -34,7 +34,7 @@ struct Cli {
 };
 
 const char* kPattern =
-    "--set generator.method=test-pattern --set run.components=u,v --set run.realizations=40 "
+    "--set generator.method=test-pattern --set loads.model=none --set run.components=u,v --set run.realizations=40 "
     "--set run.length_ft=400 --set run.seed=5";
 
 TEST(CliRun, PrintDefaultIsAConfigurationFile) {
@@ -48,7 +48,7 @@ TEST(CliRun, PrintDefaultIsAConfigurationFile) {
   { std::ofstream(cli.logs / "default.toml") << r.output; }
   const CommandResult again =
       cli.run(cli.logs / "default.toml" + " --quiet --set run.realizations=2 --set "
-                                          "run.length_ft=400 -o " + cli.path("d.h5"));
+                                          "run.length_ft=400 --set loads.model=none -o " + cli.path("d.h5"));
   EXPECT_EQ(again.exit_code, 0) << again.output;
 }
 
@@ -85,7 +85,7 @@ TEST(CliRun, BitIdenticalAcrossThreadsAndBlockSizes) {
   };
   for (const Method& m : methods) {
     const std::string common = std::string(m.args) +
-                               " --quiet --force --set run.realizations=96 --set run.length_ft=2000 ";
+                               " --quiet --force --set loads.model=none --set run.realizations=96 --set run.length_ft=2000 ";
     ASSERT_EQ(cli.run(common + "--set run.block_realizations=16 -o " + cli.path("a.h5"),
                       "OMP_NUM_THREADS=1")
                   .exit_code,
@@ -109,7 +109,7 @@ TEST(CliRun, BitIdenticalAcrossThreadsAndBlockSizes) {
 TEST(CliRun, SubRangeIsBitIdenticalToThoseRowsOfTheFullRun) {
   Cli cli;
   const std::string common =
-      "--quiet --set run.components=u,q --set run.length_ft=2000 --set run.realizations=64 ";
+      "--quiet --set run.components=u,q --set loads.model=none --set run.length_ft=2000 --set run.realizations=64 ";
   ASSERT_EQ(cli.run(common + "-o " + cli.path("full.h5")).exit_code, 0);
   const CommandResult r = cli.run(common + "--realizations 10:40 -o " + cli.path("part.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -237,7 +237,7 @@ TEST(CliRun, DiskFullGivesOneMessageAndNoFile) {
   Cli cli;
   const CommandResult r =
       test::run_command("ulimit -f 256 && " + test::gustmc_binary() +
-                            " run --set generator.method=test-pattern --set run.realizations=400 "
+                            " run --set generator.method=test-pattern --set loads.model=none --set run.realizations=400 "
                             "--set run.length_ft=4000 -o " + cli.path("big.h5"),
                         cli.logs / "log.txt");  // 400 x 1000 x 6 x 4 B = 9.6 MB > 128 KiB
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -249,7 +249,7 @@ TEST(CliRun, InterruptLeavesNoFile) {
   Cli cli;
   // sos-exact-libm (std::sin per term-sample) runs for minutes at this size: SIGINT after 1 s.
   const std::string cmd = test::gustmc_binary() +
-                          " run --quiet --set generator.method=sos-exact-libm --set "
+                          " run --quiet --set generator.method=sos-exact-libm --set loads.model=none --set "
                           "run.components=u --set run.realizations=4000 -o " + cli.path("i.h5");
   const CommandResult r = test::run_command(
       "{ (" + cmd + ") & pid=$!; sleep 1; kill -INT $pid; wait $pid; echo rc=$?; }",

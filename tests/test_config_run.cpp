@@ -47,10 +47,10 @@ TEST(RunConfig, DefaultIsTheLoadsStudyEnsemble) {
   EXPECT_TRUE(c.output.fsync);
 }
 
-TEST(RunConfig, PrintedDefaultParsesBackToTheDefault) {
+TEST(RunConfig, PrintedDefaultParsesBackToTheBuiltInJob) {
   RunSettings s;
   s.merge_toml(default_run_config_toml(), "default.toml");
-  const RunConfig a = resolve_run_config(s), b = with({});
+  const RunConfig a = resolve_run_config(s), b = resolve_run_config(builtin_job_settings());
   ASSERT_EQ(a.inputs.size(), b.inputs.size());
   for (std::size_t i = 0; i < a.inputs.size(); ++i) {
     EXPECT_EQ(a.inputs[i].name, b.inputs[i].name);

@@ -21,7 +21,8 @@ struct DiscreteGustArgs {
 };
 
 int run_discrete_gust(const DiscreteGustArgs& a) {
-  RunSettings settings;
+  // Without a file, the built-in job; a file starts from the keys' own defaults.
+  RunSettings settings = a.config_file.empty() ? builtin_job_settings() : RunSettings{};
   if (!a.config_file.empty()) settings.merge_toml_file(a.config_file);
   for (const std::string& s : a.sets) settings.set_assignment(s);
   if (!a.output.empty()) settings.set("discrete_gust.path", a.output);

@@ -23,7 +23,8 @@ struct RunArgs {
   std::string range;
   std::string output;
   std::string backend;
-  bool quiet = false, force = false, print_default = false, list_methods = false, list_keys = false;
+  bool quiet = false, force = false;
+  ListingFlags listings;
 };
 
 std::atomic<bool> g_cancel{false};
@@ -34,32 +35,10 @@ extern "C" void on_signal(int sig) {
   std::signal(sig, SIG_DFL);  // a second Ctrl-C kills at once (the final name is still untouched)
 }
 
-/// --print-default, --list-methods, --list-keys; false when none was asked for.
-bool print_listing(const RunArgs& a) {
-  if (a.print_default) {
-    std::fputs(default_run_config_toml().c_str(), stdout);
-    return true;
-  }
-  if (a.list_methods) {
-    for (const MethodInfo& m : method_registry) {
-      if (m.internal) continue;
-      const char* model = !m.model ? "dryden | von-karman" : *m.model == Model::dryden ? "dryden" : "von-karman";
-      std::printf("%-20s %-19s %s\n%-20s %-19s bound: %s\n", std::string(m.name).c_str(), model,
-                  std::string(m.summary).c_str(), "", "", std::string(m.error_bound).c_str());
-    }
-    return true;
-  }
-  if (a.list_keys) {
-    for (const ConfigKey& k : run_config_keys())
-      std::printf("%-34s %s\n", k.name.c_str(), k.help.c_str());
-    return true;
-  }
-  return false;
-}
-
 /// The file, --set, -o, --backend and --realizations, in that order of precedence.
 RunConfig config_from_arguments(const RunArgs& a) {
-  RunSettings settings;
+  // Without a file, the built-in job; a file starts from the keys' own defaults.
+  RunSettings settings = a.config_file.empty() ? builtin_job_settings() : RunSettings{};
   if (!a.config_file.empty()) settings.merge_toml_file(a.config_file);
   for (const std::string& s : a.sets) settings.set_assignment(s);
   if (!a.output.empty()) settings.set("output.path", a.output);
@@ -124,7 +103,7 @@ void print_summary(const RunConfig& config, const EnsembleGenerator& generator, 
 }
 
 int run_run(const RunArgs& a) {
-  if (print_listing(a)) return 0;
+  if (print_listing(a.listings)) return 0;
   const RunConfig config = config_from_arguments(a);
   for (const std::string& w : resolution_warnings(config))
     std::fprintf(stderr, "gustmc: warning: %s\n", w.c_str());
@@ -178,10 +157,11 @@ void add_run_command(CLI::App& app) {
                   "is present and the method is ported)");
   sub->add_flag("--quiet,-q", args->quiet, "no progress, no summary");
   sub->add_flag("--force", args->force, "overwrite an existing output file");
-  sub->add_flag("--print-default", args->print_default, "print the built-in configuration");
-  sub->add_flag("--list-methods", args->list_methods,
-                "print the generator.method values: the model each realizes, what it is, its bound");
-  sub->add_flag("--list-keys", args->list_keys, "print every configuration key");
+  sub->add_flag("--print-default", args->listings.print_default, "print the built-in job as a TOML file");
+  sub->add_flag("--list-methods", args->listings.list_methods,
+                "print the generator.method values, one per line: the model each realizes, what it "
+                "is, its error bound");
+  sub->add_flag("--list-keys", args->listings.list_keys, "print every configuration key");
   on_run(sub, [args] { return run_run(*args); });
 }
 

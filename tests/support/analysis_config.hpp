@@ -18,6 +18,7 @@ inline RunConfig small_analysis_config(const std::string& path, std::int64_t rea
   s.set("run.length_ft", 8000.0);  // 2000 samples at Dx = 4 ft
   s.set("analysis.welch_segment", std::int64_t{256});
   s.set("analysis.max_lag", std::int64_t{64});
+  s.set("loads.model", std::string("example-747"));
   s.set("loads.skip_s", 2.0);
   s.set("output.path", path);
   s.set("output.fsync", false);

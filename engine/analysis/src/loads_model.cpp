@@ -118,12 +118,11 @@ std::optional<LoadsModel> make_loads_model(const LoadsSettings& s, const Ensembl
   m.discrete = discretize(sys, m.dt_s, InputHold::first_order);
   const double skip_s = s.skip_s >= 0 ? s.skip_s : 5.0 / decay;
   m.skip_samples = static_cast<std::int64_t>(std::ceil(skip_s / m.dt_s));
-  if (m.skip_samples + 16 > samples && !s.model_given) return std::nullopt;  // default: too short
   if (m.skip_samples + 16 > samples)
     throw Error(Errc::invalid_input, "loads.skip_s",
                 format_number(skip_s) + " s of transient (" + std::to_string(m.skip_samples) +
                     " samples) leaves fewer than 16 of the " + std::to_string(samples) +
-                    " samples: lengthen run.length_ft or shorten loads.skip_s");
+                    " samples: lengthen run.length_ft, shorten loads.skip_s or set loads.model = none");
   m.u_sigma_fps = s.u_sigma_fps > 0 ? s.u_sigma_fps : cs25_u_sigma_fps(tp.altitude_ft);
   m.design_rate_per_hour = s.design_rate_per_hour;
   m.store_histories = s.store_histories;

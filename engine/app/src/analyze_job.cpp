@@ -21,13 +21,27 @@ RunSettings recorded_settings(const std::vector<Attribute>& root, const std::vec
                               std::string& store) {
   RunSettings settings;
   store = "histories";
+  bool auto_loads = false;
   for (const Attribute& a : root) {
     if (a.name.find('.') == std::string::npos) continue;
     const bool known = std::any_of(run_config_keys().begin(), run_config_keys().end(),
                                    [&](const ConfigKey& k) { return k.name == a.name; });
     if (!known) continue;
     std::visit([&](const auto& v) { settings.set(a.name, ConfigValue(v)); }, a.value);
+    // Files written before loads.model = "auto" was retired record the rule it stood for: the
+    // example 747 where w came from a spectrum.
+    const std::string* text = std::get_if<std::string>(&a.value);
+    if (a.name == "loads.model" && text && *text == "auto") auto_loads = true;
     if (a.name == "output.store") store = std::get<std::string>(a.value);
+  }
+  if (auto_loads) {
+    const auto components = std::find_if(root.begin(), root.end(), [](const Attribute& a) { return a.name == "run.components"; });
+    const auto method = std::find_if(root.begin(), root.end(), [](const Attribute& a) { return a.name == "generator.method"; });
+    const std::string* listed = components != root.end() ? std::get_if<std::string>(&components->value) : nullptr;
+    const std::string* name = method != root.end() ? std::get_if<std::string>(&method->value) : nullptr;
+    const bool has_w = listed && listed->find('w') != std::string::npos;
+    const bool pattern = name && *name == "test-pattern";
+    settings.set("loads.model", std::string(has_w && !pattern ? "example-747" : "none"));
   }
   for (const std::string& s : overrides) {
     if (s.rfind("analysis.", 0) != 0 && s.rfind("loads.", 0) != 0)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -41,6 +42,7 @@ const std::vector<ConfigKey> kKeys = {
     {"turbulence.w20_kt", K::number, "", "wind speed at 20 ft [kt] (low-altitude intensity)"},
 
     {"generator.method", K::string, "\"sos-reinsch\"",
+     "default sos-reinsch for von-karman, dryden-exact for dryden; "
      "sos-reinsch (Reinsch's recurrence, the fastest) | sos-rotation | sos-exact-simd | "
      "sos-exact-libm | sos-beal | ... | dryden-beal | dryden-exact | vk-rational (gustmc run "
      "--list-methods)"},
@@ -126,10 +128,9 @@ const std::vector<ConfigKey> kKeys = {
     {"analysis.flight_length_ft", K::number, "0.0",
      "flight length for P(level exceeded in a flight) [ft]; 0 = the record length"},
 
-    {"loads.model", K::string, "\"auto\"",
+    {"loads.model", K::string, "\"none\"",
      "linear response run over every realization: none | example-747 (rigid 747 in plunge and "
-     "pitch, NASA CR-2144) | state-space (loads.A ... D) | transfer-function | auto "
-     "(example-747 when w is generated from a spectrum and the record holds its transient)"},
+     "pitch, NASA CR-2144; the built-in job's) | state-space (loads.A ... D) | transfer-function"},
     {"loads.states", K::integer, "0", "state-space: number of states n, 1 ... 64"},
     {"loads.A", K::number_list, "", "state-space A (n x n, row-major) [1/s]"},
     {"loads.B", K::number_list, "", "state-space B (n x m, row-major; m = len(loads.inputs))"},
@@ -369,6 +370,50 @@ void RunSettings::set(std::string_view key, ConfigValue value) {
   values_.insert_or_assign(std::string(key), coerce(*k, std::move(value)));
 }
 
+namespace {
+
+/// One TOML value, or nullopt where `text` is not one (a bare word such as sos-beal or out.h5).
+std::optional<ConfigValue> toml_value(const std::string& text, const std::string& key) {
+  try {
+    toml::table t = toml::parse("v = " + text);
+    if (const toml::node* n = t.get("v")) return from_node(*n, key);
+  } catch (const toml::parse_error&) {
+  }
+  return std::nullopt;
+}
+
+/// A --set value read by the key's kind: a TOML value where the text is one; otherwise bare
+/// words, and for a list key the items of "a,b" or "[a, b]", each a TOML value or a bare word.
+ConfigValue assignment_value(const ConfigKey& k, std::string text) {
+  const bool quoted = !text.empty() && (text.front() == '"' || text.front() == '\'');
+  if (k.kind == K::string) {
+    if (!quoted) return text;  // a path or a name: taken as written
+    if (auto v = toml_value(text, k.name)) return *v;
+    throw Error(Errc::invalid_input, k.name, "unterminated string " + text);
+  }
+  if (auto v = toml_value(text, k.name)) return *v;
+  if (k.kind != K::string_list && k.kind != K::number_list) return text;  // coerce names the type
+  if (text.size() >= 2 && text.front() == '[' && text.back() == ']') text = text.substr(1, text.size() - 2);
+  std::vector<std::string> words;
+  std::vector<double> numbers;
+  for (const std::string& item : split_list(text)) {
+    const std::optional<ConfigValue> v = toml_value(item, k.name);
+    if (k.kind == K::string_list) {
+      const std::string* s = v ? std::get_if<std::string>(&*v) : nullptr;
+      words.push_back(s ? *s : item);
+    } else {
+      const double* d = v ? std::get_if<double>(&*v) : nullptr;
+      const std::int64_t* i = v ? std::get_if<std::int64_t>(&*v) : nullptr;
+      if (!d && !i) throw Error(Errc::invalid_input, k.name, "expected a list of numbers, got '" + item + "'");
+      numbers.push_back(d ? *d : static_cast<double>(*i));
+    }
+  }
+  if (k.kind == K::string_list) return words;
+  return numbers;
+}
+
+}  // namespace
+
 void RunSettings::set_assignment(std::string_view assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
@@ -377,13 +422,12 @@ void RunSettings::set_assignment(std::string_view assignment) {
   std::string key(assignment.substr(0, eq)), text(assignment.substr(eq + 1));
   key.erase(key.find_last_not_of(" \t") + 1);
   key.erase(0, key.find_first_not_of(" \t"));
-  ConfigValue value = text;  // a bare word (sos-beal, out.h5, u,w) stays a string
-  try {
-    toml::table t = toml::parse("v = " + text);
-    if (const toml::node* n = t.get("v")) value = from_node(*n, key);
-  } catch (const toml::parse_error&) {
-  }
-  set(key, std::move(value));
+  text.erase(text.find_last_not_of(" \t") + 1);
+  text.erase(0, text.find_first_not_of(" \t"));
+  const ConfigKey* k = find_key(key);
+  if (!k)
+    throw Error(Errc::invalid_input, key, "unknown key (did you mean '" + nearest_config_key(key) + "'?)");
+  set(key, assignment_value(*k, text));
 }
 
 void RunSettings::merge_toml(std::string_view text, std::string_view source) {
@@ -407,9 +451,25 @@ void RunSettings::merge_toml_file(const std::filesystem::path& path) {
   merge_toml(ss.str(), path.string());
 }
 
+namespace {
+/// The keys the built-in job sets beyond their defaults, as TOML values.
+const std::vector<std::pair<std::string, std::string>> kBuiltinJob = {
+    {"loads.model", "\"example-747\""},
+};
+}  // namespace
+
+RunSettings builtin_job_settings() {
+  RunSettings s;
+  for (const auto& [key, toml_text] : kBuiltinJob) {
+    toml::table t = toml::parse("v = " + toml_text);
+    s.set(key, from_node(*t.get("v"), key));
+  }
+  return s;
+}
+
 std::string default_run_config_toml() {
   std::string out =
-      "# gustmc run configuration (the built-in default; edit and pass as `gustmc run FILE`).\n"
+      "# gustmc run configuration (the built-in job; edit and pass as `gustmc run FILE`).\n"
       "# Any key can be overridden with --set key=value. Commented keys are optional\n"
       "# alternatives (metric units, other intensity inputs).\n";
   std::string section;
@@ -421,7 +481,12 @@ std::string default_run_config_toml() {
       section = sec;
     }
     out += "# " + k.help + "\n";
-    if (k.default_toml.empty())
+    const auto job = std::find_if(kBuiltinJob.begin(), kBuiltinJob.end(),
+                                  [&](const auto& e) { return e.first == k.name; });
+    if (job != kBuiltinJob.end())
+      out += leaf + " = " + job->second + "  # the built-in job's; the key's default is " +
+             k.default_toml + "\n";
+    else if (k.default_toml.empty())
       out += "# " + leaf + " = \n";
     else
       out += leaf + " = " + k.default_toml + "\n";

@@ -42,7 +42,11 @@ void resolve_turbulence(const Reader& r, RunConfig& c) {
 // The generator's method and parameters, each checked against its range.
 void resolve_generator(const Reader& r, RunConfig& c) {
   GeneratorSettings& g = c.generator;
-  g.method = parse_method(r.string("generator.method"));
+  // Unless a method is given, Dryden turbulence gets its exact filters (MIL-F-8785C §3.7.2.2
+  // forming filters discretized exactly), von Karman the sum of sinusoids.
+  g.method = r.given("generator.method") ? parse_method(r.string("generator.method"))
+             : c.turbulence.model == Model::dryden ? Method::dryden_exact
+                                                   : parse_method(r.string("generator.method"));
   g.fraction = r.number("generator.fraction");
   require(std::isfinite(g.fraction) && g.fraction >= 1e-6 && g.fraction <= 0.5,
           "generator.fraction", g.fraction, "[1e-6, 0.5]");
@@ -190,17 +194,11 @@ void resolve_analysis(const Reader& r, RunConfig& c) {
 void resolve_loads(const Reader& r, RunConfig& c) {
   LoadsSettings& ld = c.loads;
   const std::string& model = r.string("loads.model");
-  // The built-in example responds to w: without w in the run (or with the test pattern, which
-  // has no spectrum) it is off unless asked for.
-  const bool has_w = std::find(c.components.begin(), c.components.end(), Component::w) != c.components.end();
-  const bool pattern = c.generator.method == Method::test_pattern;
-  ld.model_given = model != "auto";
-  if (!ld.model_given)
-    ld.model = !has_w || pattern ? LoadsModelKind::none : LoadsModelKind::example_747;
-  if (ld.model_given && model != "none" && pattern)
+  ld.model = parse_name(loads_model_names, model, "loads.model");
+  if (ld.model != LoadsModelKind::none && c.generator.method == Method::test_pattern)
     throw Error(Errc::invalid_input, "loads.model",
-                "needs a turbulence spectrum (generator.method = test-pattern has none)");
-  if (ld.model_given) ld.model = parse_name(loads_model_names, model, "loads.model");
+                "'" + model + "' needs a turbulence spectrum (generator.method = test-pattern has "
+                "none); set loads.model = none");
   const std::int64_t states = r.integer("loads.states");
   require(states >= 0 && states <= 64, "loads.states", static_cast<double>(states), "[0, 64]");
   ld.states = states;
@@ -227,7 +225,8 @@ void resolve_loads(const Reader& r, RunConfig& c) {
     for (Component in : ld.inputs)
       if (std::find(c.components.begin(), c.components.end(), in) == c.components.end())
         throw Error(Errc::invalid_input, "loads.inputs",
-                    "'" + std::string(component_name(in)) + "' drives the loads model but is not in run.components");
+                    "'" + std::string(component_name(in)) + "' drives loads.model = '" + model +
+                        "' but is not in run.components (set loads.model = none for no loads model)");
 }
 
 // CS-25.341(a) discrete gusts: directions, the gradient sweep, U_ref and F_g inputs.
@@ -292,6 +291,11 @@ void record_inputs(const Reader& r, RunConfig& c) {
         for (const std::string& alt : group) respelled |= alt != k.name && r.given(alt);
     if (respelled) continue;
     Attribute a{k.name, 0.0};
+    if (k.name == "generator.method") {  // the method run, which may follow turbulence.model
+      a.value = std::string(method_name(c.generator.method));
+      c.inputs.push_back(std::move(a));
+      continue;
+    }
     std::visit(
         [&](const auto& x) {
           using T = std::decay_t<decltype(x)>;

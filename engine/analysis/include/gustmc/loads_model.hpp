@@ -37,7 +37,6 @@ inline constexpr NameTable<LoadsModelKind, 4> loads_model_names{
 /// The linear aircraft response run over every realization (the loads.* keys of `gustmc run`).
 struct LoadsSettings {
   LoadsModelKind model = LoadsModelKind::none;
-  bool model_given = false;           ///< set explicitly (else the default, off where it cannot run)
   std::int64_t states = 0;            ///< state-space: n
   std::vector<double> A, B, C, D;     ///< state-space, row-major, time in s
   std::vector<double> numerator, denominator;  ///< transfer-function, highest power first

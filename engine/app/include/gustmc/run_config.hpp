@@ -69,7 +69,11 @@ class RunSettings {
 /// The nearest valid key to `key` by Levenshtein distance (for "did you mean").
 std::string nearest_config_key(std::string_view key);
 
-/// The built-in default as a commented TOML file (`gustmc run --print-default`).
+/// The built-in job (what `gustmc run` without a file runs): every key's default, and the keys it
+/// sets beyond them (loads.model = "example-747": the example 747's loads study).
+RunSettings builtin_job_settings();
+
+/// The built-in job as a commented TOML file (`gustmc run --print-default`).
 std::string default_run_config_toml();
 
 /// generator.backend: where the generator runs.
