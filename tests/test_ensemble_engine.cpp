@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
@@ -401,7 +403,7 @@ TEST(RunEnsemble, SinksThatDoNotReadTheBlockGetGranulesAndTheSameBits) {
     }
 }
 
-TEST(RunEnsemble, ProgressOnTheCallingThreadAfterEachBlockWritten) {
+TEST(RunEnsemble, ProgressOnTheCallingThreadAfterEachBlock) {
   const PatternEnsemble g(kComps, 8, 5.0, 16);
   CaptureSink sink(100, 8, kComps);
   EnsembleRunOptions o;
@@ -413,8 +415,8 @@ TEST(RunEnsemble, ProgressOnTheCallingThreadAfterEachBlockWritten) {
   std::vector<std::int64_t> done;
   o.progress = [&](std::int64_t d, std::int64_t) {
     on_caller &= std::this_thread::get_id() == caller;
-    // Called after a block is written: the sink holds every row reported.
-    EXPECT_GE(static_cast<std::int64_t>(sink.calls.size()) * 16, std::min<std::int64_t>(d, 96));
+    // Realizations generated: at most the two block buffers ahead of the rows written.
+    EXPECT_LE(d, static_cast<std::int64_t>(sink.calls.size() + 2) * 16);
     done.push_back(d);
   };
   run_ensemble(g, o, sink);
@@ -525,19 +527,93 @@ TEST(Progress, LineHasFractionCountRateAndEta) {
   EXPECT_NE(ProgressReporter::format(0, 10, 0.0, 0).find("ETA ?"), std::string::npos);
 }
 
-TEST(Progress, QuietWritesNothingAndLinesAreThrottled) {
+TEST(Progress, QuietWritesNothing) {
   std::FILE* f = std::tmpfile();
   ProgressReporter quiet(10, f, ProgressReporter::Mode::quiet);
   quiet.update(5);
   quiet.finish(10);
-  ProgressReporter lines(10, f, ProgressReporter::Mode::lines, 3600.0);
-  lines.update(1);  // within the first interval: nothing
-  lines.update(2);
   EXPECT_EQ(std::ftell(f), 0);
-  ProgressReporter every(10, f, ProgressReporter::Mode::lines, 0.0);
-  every.update(3);
-  EXPECT_GT(std::ftell(f), 0);
   std::fclose(f);
+}
+
+// Plain lines (stderr not a terminal): one at every tenth of the run and at least every interval.
+TEST(Progress, LinesAtEveryTenthAndEveryInterval) {
+  EXPECT_TRUE(ProgressReporter::line_due(0, -1, 1500, 0.0, 30.0));  // the first line
+  EXPECT_FALSE(ProgressReporter::line_due(149, 0, 1500, 0.0, 30.0));
+  EXPECT_TRUE(ProgressReporter::line_due(150, 0, 1500, 0.0, 30.0));   // 10 %
+  EXPECT_FALSE(ProgressReporter::line_due(299, 150, 1500, 29.9, 30.0));
+  EXPECT_TRUE(ProgressReporter::line_due(299, 150, 1500, 30.0, 30.0));  // 30 s without a line
+  EXPECT_TRUE(ProgressReporter::line_due(1500, 1499, 1500, 0.0, 30.0));
+  std::FILE* f = std::tmpfile();
+  {
+    ProgressReporter lines(1500, f, ProgressReporter::Mode::lines, 3600.0);
+    for (std::int64_t d = 0; d <= 1500; d += 50) lines.update(d);
+    lines.finish(1500);
+  }
+  std::rewind(f);
+  int n = 0;
+  for (int ch; (ch = std::fgetc(f)) != EOF;) n += ch == '\n';
+  EXPECT_EQ(n, 11);  // 0 %, 10 %, ..., 100 %
+  std::fclose(f);
+}
+
+// The bar is redrawn by the reporter's own thread while no progress arrives (a long block).
+TEST(Progress, BarRedrawnWhileNothingIsReported) {
+  std::FILE* f = std::tmpfile();
+  {
+    ProgressReporter bar(10, f, ProgressReporter::Mode::bar, 30.0, 0.02);
+    bar.update(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    bar.finish(10);
+  }
+  std::rewind(f);
+  int draws = 0;
+  for (int ch; (ch = std::fgetc(f)) != EOF;) draws += ch == '\r';
+  EXPECT_GE(draws, 4);  // about 15 ticks in 0.3 s, and the update's and the final draws
+  std::fclose(f);
+}
+
+/// A generator that takes `delay` per call, around the pattern (a block that takes long).
+struct SlowPattern final : EnsembleGenerator {
+  SlowPattern(std::vector<Component> comps, std::int64_t samples, std::chrono::milliseconds delay)
+      : inner(std::move(comps), samples, 5.0, 16), delay(delay) {}
+  std::vector<Component> components() const override { return inner.components(); }
+  std::int64_t samples() const override { return inner.samples(); }
+  double dx_ft() const override { return inner.dx_ft(); }
+  int lane_multiple() const override { return inner.lane_multiple(); }
+  Method method() const override { return inner.method(); }
+  EnsembleDescription description() const override { return inner.description(); }
+  std::string backend() const override { return inner.backend(); }
+  void generate(std::uint64_t seed, std::uint64_t first, std::int64_t count,
+                const BatchView<float>& out) const override {
+    std::this_thread::sleep_for(delay);
+    inner.generate(seed, first, count, out);
+  }
+  std::vector<Attribute> attributes() const override { return inner.attributes(); }
+  PatternEnsemble inner;
+  std::chrono::milliseconds delay;
+};
+
+// One block of 1,000 realizations that takes about 2 s: progress still arrives every half second,
+// counting the granules generated, before the block is written.
+TEST(RunEnsemble, ProgressWithinALongBlock) {
+  const SlowPattern g(kComps, 8, std::chrono::milliseconds(30));
+  CaptureSink sink(1008, 8, kComps);
+  EnsembleRunOptions o;
+  o.realizations = 1000;
+  o.block_realizations = 1008;
+  o.threads = 1;
+  std::vector<std::int64_t> before_write;
+  o.progress = [&](std::int64_t d, std::int64_t) {
+    if (sink.calls.empty()) before_write.push_back(d);
+  };
+  run_ensemble(g, o, sink);
+  ASSERT_EQ(sink.calls.size(), 1u);
+  EXPECT_GE(before_write.size(), 2u);  // 63 granules x 30 ms: about 4 ticks
+  EXPECT_TRUE(std::is_sorted(before_write.begin(), before_write.end()));
+  ASSERT_FALSE(before_write.empty());
+  EXPECT_GT(before_write.back(), 0);
+  EXPECT_LT(before_write.front(), 1000);
 }
 
 }  // namespace

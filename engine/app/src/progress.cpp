@@ -29,9 +29,21 @@ ProgressReporter::ProgressReporter(std::int64_t total, std::FILE* out)
     : ProgressReporter(total, out, mode_for(out)) {}
 
 ProgressReporter::ProgressReporter(std::int64_t total, std::FILE* out, Mode mode,
-                                   double line_interval_s)
+                                   double line_interval_s, double tick_s)
     : total_(std::max<std::int64_t>(total, 1)), out_(out), mode_(mode),
-      interval_s_(line_interval_s), start_(std::chrono::steady_clock::now()), last_(start_) {}
+      interval_s_(line_interval_s), tick_s_(tick_s), start_(std::chrono::steady_clock::now()),
+      last_draw_(start_), last_line_(start_) {
+  if (mode_ != Mode::quiet) ticker_ = std::thread([this] { tick_loop(); });
+}
+
+ProgressReporter::~ProgressReporter() {
+  {
+    std::lock_guard lock(mutex_);
+    finished_ = true;
+  }
+  stop_cv_.notify_all();
+  if (ticker_.joinable()) ticker_.join();
+}
 
 std::string ProgressReporter::format(std::int64_t done, std::int64_t total, double elapsed_s,
                                      int width) {
@@ -46,34 +58,73 @@ std::string ProgressReporter::format(std::int64_t done, std::int64_t total, doub
     bar.append(static_cast<std::size_t>(width - fill), '-');
     bar += "] ";
   }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%5.1f %%  %lld/%lld realizations  %.1f /s  ETA %s", 100 * frac,
-                static_cast<long long>(done), static_cast<long long>(total), rate,
-                duration(eta).c_str());
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%5.1f %%  %lld/%lld realizations  %.1f /s  elapsed %s  ETA %s",
+                100 * frac, static_cast<long long>(done), static_cast<long long>(total), rate,
+                duration(elapsed_s).c_str(), duration(eta).c_str());
   return bar + buf;
+}
+
+bool ProgressReporter::line_due(std::int64_t done, std::int64_t last_done, std::int64_t total,
+                                double since_last_s, double interval_s) {
+  if (since_last_s >= interval_s) return true;
+  if (total <= 0 || done <= last_done) return false;
+  // The tenth reached: floor(10 done / total) with integers (no rounding at the boundaries).
+  const auto tenth = [&](std::int64_t d) { return d < 0 ? -1 : (10 * d) / total; };
+  return tenth(done) > tenth(last_done);
+}
+
+void ProgressReporter::draw(bool final_draw) {
+  const std::int64_t done = done_.load();
+  if (mode_ == Mode::bar) {
+    std::fprintf(out_, "\r%s\033[K%s", format(done, total_, since(start_), 30).c_str(),
+                 final_draw ? "\n" : "");
+    drawn_ = true;
+    last_draw_ = std::chrono::steady_clock::now();
+  } else {
+    std::fprintf(out_, "gustmc: %s\n", format(done, total_, since(start_), 0).c_str());
+    last_line_done_ = done;
+    last_line_ = std::chrono::steady_clock::now();
+  }
+  std::fflush(out_);
+}
+
+void ProgressReporter::tick_loop() {
+  std::unique_lock lock(mutex_);
+  while (!finished_) {
+    stop_cv_.wait_for(lock, std::chrono::duration<double>(tick_s_));
+    if (finished_) break;
+    if (mode_ == Mode::bar) {
+      if (since(last_draw_) >= 0.5 * tick_s_) draw(false);
+    } else if (line_due(done_.load(), last_line_done_, total_, since(last_line_), interval_s_)) {
+      draw(false);
+    }
+  }
 }
 
 void ProgressReporter::update(std::int64_t done) {
   if (mode_ == Mode::quiet) return;
-  const double dt = since(last_);
+  done_.store(done);
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
   if (mode_ == Mode::bar) {
-    if (drawn_ && dt < 0.1) return;
-    std::fprintf(out_, "\r%s\033[K", format(done, total_, since(start_), 30).c_str());
-    drawn_ = true;
-  } else {
-    if (dt < interval_s_) return;
-    std::fprintf(out_, "gustmc: %s\n", format(done, total_, since(start_), 0).c_str());
+    if (!drawn_ || since(last_draw_) >= 0.1) draw(false);
+  } else if (line_due(done, last_line_done_, total_, since(last_line_), interval_s_)) {
+    draw(false);
   }
-  std::fflush(out_);
-  last_ = std::chrono::steady_clock::now();
 }
 
 void ProgressReporter::finish(std::int64_t done) {
   if (mode_ == Mode::quiet) return;
-  if (mode_ == Mode::bar) {
-    std::fprintf(out_, "\r%s\033[K\n", format(done, total_, since(start_), 30).c_str());
-    std::fflush(out_);
+  done_.store(done);
+  {
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
+    finished_ = true;
+    if (mode_ == Mode::bar || last_line_done_ != done) draw(true);
   }
+  stop_cv_.notify_all();
+  if (ticker_.joinable()) ticker_.join();
 }
 
 }  // namespace gustmc

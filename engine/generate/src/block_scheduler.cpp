@@ -144,7 +144,8 @@ class Scheduler {
   std::int64_t blocks_written_ = 0;   // blocks [0, blocks_written) written (under mutex)
   std::int64_t blocks_complete_ = 0;  // complete blocks, counted in any order (under mutex)
   bool complete_[2] = {false, false};  // the block in buffer i is complete (under mutex)
-  std::atomic<std::int64_t> left_[2] = {0, 0};  // granules of the block in buffer i not yet done
+  std::atomic<std::int64_t> left_[2] = {0, 0};
+  std::atomic<std::int64_t> generated_{0};  // realizations of the granules done, for progress  // granules of the block in buffer i not yet done
   bool done_ = false, stop_ = false;
   std::exception_ptr writer_failure_, failure_;
   std::atomic<std::int64_t> written_{0}, next_{0}, pieced_{0};
@@ -237,13 +238,26 @@ void Scheduler::fail_writer() {
 void Scheduler::write_blocks() {
   for (std::int64_t b = 0; b < n_blocks_; ++b) {
     const int idx = static_cast<int>(b % 2);
-    {
-      std::unique_lock lock(mutex_);
-      wait_until(lock, [&] { return complete_[idx] || done_; });
-      if (stop_ || !complete_[idx] || cancel_requested()) {
-        stop_ = true;
-        cv_.notify_all();
-        return;
+    // While block b is generated, progress (realizations generated so far) every half second.
+    for (bool ready = false; !ready;) {
+      {
+        std::unique_lock lock(mutex_);
+        const auto tick = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+        wait_until(lock, [&] { return complete_[idx] || done_ || std::chrono::steady_clock::now() >= tick; });
+        ready = complete_[idx];
+        if (stop_ || cancel_requested() || (done_ && !complete_[idx])) {
+          stop_ = true;
+          cv_.notify_all();
+          return;
+        }
+      }
+      if (!ready && options_.progress) {
+        try {
+          options_.progress(generated_.load(), total_);
+        } catch (...) {
+          fail_writer();
+          return;
+        }
       }
     }
     const std::int64_t count = block_count(b);
@@ -276,7 +290,7 @@ void Scheduler::write_blocks() {
     }
     if (options_.progress && b + 1 < n_blocks_) {
       try {
-        options_.progress(written_.load(), total_);
+        options_.progress(std::max(written_.load(), generated_.load()), total_);
       } catch (...) {
         fail_writer();
         return;
@@ -388,6 +402,7 @@ bool Scheduler::generate_granule(std::int64_t b, std::int64_t j, ThreadTimes& t)
                                     sums2(idx, c) + span.begin);
   }
   t.prepare += thread_cpu_s() - t2;
+  generated_ += span.count();
   if (--left_[idx] == 0) {
     std::lock_guard lock(mutex_);
     complete_[idx] = true;

@@ -41,7 +41,8 @@ struct EnsembleRunOptions {
   /// Checked before every granule and every block written, and polled while waiting (set from a
   /// SIGINT handler): the run stops and throws.
   const std::atomic<bool>* cancel = nullptr;
-  /// Called on the calling thread after each block is written: (realizations done, total).
+  /// Called on the calling thread after each block is written and every half second while a
+  /// block is generated: (realizations generated so far, total), never decreasing.
   std::function<void(std::int64_t, std::int64_t)> progress;
 };
 
