@@ -277,6 +277,7 @@ AnalysisResults EnsembleAnalysis::results() const {
       autocovariance_result(m, s, dx, r);
       crossings_result(m, s, dx, res.flight_length_ft, r);
       sos_tail_warning(m, r);
+      if (!m.spec_departure.empty()) r.warnings.push_back(m.spec_departure);
     }
     res.channels.push_back(std::move(r));
   }

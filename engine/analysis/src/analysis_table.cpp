@@ -1,4 +1,5 @@
 // format_analysis_table: the short table `gustmc run` and `gustmc analyze` print.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -37,18 +38,16 @@ std::string format_analysis_table(const AnalysisResults& r) {
   o << "  (sigma_gen: the variance the generator is built to produce; N0_Rice: Rice's N0 over "
        "[0, band] of the spectrum; N3/Rice: up-crossings of +3 sigma counted / the sampled-Gaussian "
        "prediction)\n";
-  {  // the SoS tail warning once for all channels that carry it
-    std::string names;
-    const ChannelResult* first = nullptr;
+  {  // each warning once, for all the channels that carry the same text after their name
+    std::vector<std::pair<std::string, std::string>> seen;  // text, channel names
     for (const ChannelResult& c : r.channels)
-      if (!c.warnings.empty()) {
-        names += (names.empty() ? "" : " ") + c.model.name;
-        if (!first) first = &c;
+      for (const std::string& w : c.warnings) {
+        const std::string text = w.substr(w.find(": ") + 2);
+        auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == text; });
+        if (it == seen.end()) seen.emplace_back(text, c.model.name);
+        else it->second += " " + c.model.name;
       }
-    if (first) {
-      const std::string& w = first->warnings.front();
-      o << "  warning (" << names << "): " << w.substr(w.find(": ") + 2) << "\n";
-    }
+    for (const auto& [text, names] : seen) o << "  warning (" << names << "): " << text << "\n";
   }
   if (!r.loads.empty() && r.loads_model) {
     const LoadsModel& lm = *r.loads_model;

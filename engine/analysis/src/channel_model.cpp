@@ -2,7 +2,10 @@
 // loads output the discretized model's response to it.
 #include "gustmc/channel_model.hpp"
 
+#include <boost/math/quadrature/gauss.hpp>
+#include <cmath>
 #include <complex>
+#include <memory>
 
 #include "analysis_math.hpp"
 #include "gustmc/linear_response.hpp"
@@ -12,6 +15,113 @@ namespace gustmc {
 namespace {
 
 using namespace analysis_detail;
+
+/// R(k), k = 0 ... kmax, of output `row` of `d` driven by unit white noise: C Phi^k P C^T with P
+/// the stationary covariance (discrete Lyapunov equation), exact at every lag.
+std::vector<double> discrete_autocovariance(const DiscreteSystem& d, int row, long kmax) {
+  const int n = d.states();
+  const Matrix P = stationary_covariance(d);
+  std::vector<double> w(static_cast<std::size_t>(n)), next(w.size());  // Phi^k P C_row^T
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) w[std::size_t(i)] += P(i, j) * d.C(row, j);
+  std::vector<double> out(static_cast<std::size_t>(kmax + 1));
+  for (long k = 0; k <= kmax; ++k) {
+    double r = 0;
+    for (int i = 0; i < n; ++i) r += d.C(row, i) * w[std::size_t(i)];
+    out[std::size_t(k)] = r;
+    for (int i = 0; i < n; ++i) {
+      next[std::size_t(i)] = 0;
+      for (int j = 0; j < n; ++j) next[std::size_t(i)] += d.Phi(i, j) * w[std::size_t(j)];
+    }
+    w.swap(next);
+  }
+  return out;
+}
+
+/// The process a forming-filter method makes (its own discrete system, and for a rate by
+/// differences rate_scale (y_s - y_{s-n}), Beal Eqs. 45-46), not the spec's: sigma_expected,
+/// the sampled spectrum and autocovariance, rho1, and Rice's moments from the continuous filter
+/// it realizes. The spec's sigma stays in sigma_spec.
+void use_filter_model(const FormingFilterFacts& f, double dx, std::int64_t samples, ChannelModel& m) {
+  const long n = f.by_difference ? f.delay_samples : 0;
+  const double s2 = f.rate_scale * f.rate_scale;
+  // The lags the analysis asks for lie within a record (Welch segments, autocovariance lags).
+  const long kmax = static_cast<long>(std::min<std::int64_t>(samples, std::int64_t{1} << 20));
+  const std::vector<double> y = discrete_autocovariance(f.discrete, f.row, kmax + n);
+  std::vector<double> r(static_cast<std::size_t>(kmax + 1));
+  for (long k = 0; k <= kmax; ++k)
+    r[std::size_t(k)] = f.by_difference ? s2 * (2 * y[std::size_t(k)] - y[std::size_t(std::labs(k - n))] -
+                                                y[std::size_t(k + n)])
+                                        : y[std::size_t(k)];
+  auto table = std::make_shared<const std::vector<double>>(std::move(r));
+  m.autocorrelation = [table, dx, f, n, s2](double xi) {
+    const long k = std::lround(std::fabs(xi) / dx);
+    if (k < static_cast<long>(table->size())) return (*table)[std::size_t(k)];
+    const auto y = [&](long j) { return output_autocovariance(f.discrete, f.row, j); };  // past 2^20 lags
+    return f.by_difference ? s2 * (2 * y(k) - y(k - n) - y(k + n)) : y(k);
+  };
+  m.sigma_expected = std::sqrt((*table)[0]);
+  m.rho1 = table->size() > 1 ? (*table)[1] / (*table)[0] : 0.0;
+  // |1 - e^{-j Omega n Dx}|^2 = 4 sin^2(Omega n Dx / 2): the difference's gain.
+  const double d_ft = static_cast<double>(n) * dx;
+  auto gain = [by = f.by_difference, s2, d_ft](double w) {
+    if (!by) return 1.0;
+    const double h = std::sin(0.5 * w * d_ft);
+    return 4.0 * s2 * h * h;
+  };
+  const int row = f.by_difference ? 0 : f.row;
+  m.psd = [d = f.discrete, row, gain](double w) { return gain(w) * output_psd(d, row, w); };
+  auto continuous = [c = f.continuous, row, gain](double w) { return gain(w) * continuous_psd(c, row, w); };
+  // A rational spectrum (times the difference's gain, a few periods in the band): 16 Gauss-Legendre
+  // nodes on each eighth of each decade, from 1e-9 of the band edge.
+  auto integrate = [band = m.band_rad_per_ft](const auto& g) {
+    using boost::math::quadrature::gauss;
+    double sum = 0;
+    for (double lo = 0, b = band * 1e-9; lo < band; lo = b, b = std::min(band, b * 10))
+      for (int j = 0; j < 8; ++j)
+        sum += gauss<double, 16>::integrate(g, lo + (b - lo) * j / 8, lo + (b - lo) * (j + 1) / 8);
+    return sum;
+  };
+  m.m0_band = integrate(continuous);
+  m.m2_band = integrate([&](double w) { return w * w * continuous(w); });
+}
+
+/// spec_departure of a forming-filter channel `m` (its own process) against the spec `s` sampled
+/// at Dx (aliased, folded_psd) with scale L: sigma, the first L Omega where the sampled spectra
+/// differ by more than 10 %, their ratio at the band edge, and the lag-1 correlations.
+std::string spec_departure(const ChannelModel& m, const ComponentSpectrum& s, Model model, double L_ft,
+                           double dx) {
+  const auto spec = folded_psd(s, dx, 64);
+  const double edge = m.band_rad_per_ft;
+  double first_off = NAN;
+  const int n = 200;
+  for (int i = 0; i <= n && !std::isfinite(first_off); ++i) {
+    const double w = edge * std::pow(1e-4, 1.0 - double(i) / n);  // 1e-4 of the edge ... the edge
+    const double ratio = m.psd(w) / spec(w);
+    if (std::fabs(ratio - 1) > 0.1) first_off = w;
+  }
+  const double sigma_ratio = m.sigma_expected / m.sigma_spec;
+  const bool closed = m.name != "q" && m.name != "r";  // the spec's R(xi) in closed form
+  const double rho_spec = closed ? s.autocorrelation(dx) / s.variance() : NAN;
+  const bool rho_off = closed && std::fabs(m.rho1 - rho_spec) > 0.02;
+  if (std::fabs(sigma_ratio - 1) <= 0.01 && !std::isfinite(first_off) && !rho_off) return {};
+  const double top = edge * (1 - 1e-9);
+  char buf[600];
+  int k = std::snprintf(buf, sizeof buf, "%s: the generated process departs from the spec (%s): "
+                        "sigma_gen / sigma_spec = %.3f", m.name.c_str(),
+                        std::string(model_name(model)).c_str(), sigma_ratio);
+  if (std::isfinite(first_off))
+    k += std::snprintf(buf + k, sizeof buf - std::size_t(k),
+                       "; the sampled spectrum is off by more than 10 %% from L Omega = %.3g "
+                       "(Omega = %.3g rad/ft, L = %g ft) and %.2f x the spec's at the band edge "
+                       "L Omega = %.3g",
+                       L_ft * first_off, first_off, L_ft, m.psd(top) / spec(top), L_ft * edge);
+  if (closed)
+    k += std::snprintf(buf + k, sizeof buf - std::size_t(k),
+                       "; lag-1 correlation %.3f (spec %.3f)", m.rho1, rho_spec);
+  std::snprintf(buf + k, sizeof buf - std::size_t(k), "; the analysis compares with the generated process");
+  return buf;
+}
 
 /// The model of gust component `c` as `ensemble`'s generator makes it, sampled at Dx.
 ChannelModel gust_channel_model(const EnsembleDescription& ensemble, const ComponentDescription& cd,
@@ -31,6 +141,15 @@ ChannelModel gust_channel_model(const EnsembleDescription& ensemble, const Compo
   m.psd = [s](double w) { return s.psd(w); };
   m.sigma_expected = m.sigma_spec;
   m.band_rad_per_ft = nyquist;
+  if (cd.filter) {  // a forming filter: the process of its own discrete system
+    use_filter_model(*cd.filter, dx, ensemble.grid.samples, m);
+    const TurbulenceParameters& tp = ensemble.turbulence;
+    const double L = c == Component::u ? tp.L_u_8785c_ft()
+                     : c == Component::v || c == Component::r ? tp.L_v_8785c_ft()
+                                                              : tp.L_w_8785c_ft();
+    m.spec_departure = spec_departure(m, s, tp.model, L, dx);
+    return m;
+  }
   const bool closed_r = c != Component::q && c != Component::r;
   if (closed_r) m.autocorrelation = [s](double xi) { return s.autocorrelation(xi); };
   const bool lines = cd.sos && cd.sos->fixed_frequencies;  // a line spectrum (Beal Eq. 11)

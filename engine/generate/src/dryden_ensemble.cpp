@@ -88,7 +88,22 @@ EnsembleDescription DrydenEnsemble::description() const {
   d.method = method();
   d.turbulence = model_.turbulence;
   d.grid = {dx_ft_, n_samples_};
-  for (Component c : model_.components) d.components.push_back({c, std::nullopt});
+  for (Component c : model_.components) {
+    ComponentDescription cd{c, std::nullopt, std::nullopt};
+    for (const DrydenChannelPlan& ch : channels_) {
+      if (ch.main != c && !(ch.has_rate && ch.rate == c)) continue;
+      FormingFilterFacts f;
+      f.discrete = ch.system;
+      f.continuous = ch.continuous;
+      const bool rate = ch.main != c;
+      f.by_difference = rate && ch.rate_by_difference;
+      f.row = rate && !ch.rate_by_difference ? 1 : 0;
+      f.delay_samples = f.by_difference ? ch.delay.samples : 0;
+      f.rate_scale = f.by_difference ? ch.rate_scale : 0.0;
+      cd.filter = std::move(f);
+    }
+    d.components.push_back(std::move(cd));
+  }
   return d;
 }
 std::string DrydenEnsemble::backend() const {

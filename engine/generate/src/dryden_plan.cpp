@@ -90,12 +90,13 @@ std::vector<DrydenChannelPlan> plan_dryden_channels(const DrydenModel& m, double
     // MIL-F-8785C: H_q lag 4b/(pi V), H_r lag 3b/(pi V) in time, i.e. 4b/pi, 3b/pi ft in x.
     const double lag_ft = (rate == Component::q ? 4.0 : 3.0) * m.turbulence.wingspan_ft / pi;
     const bool by_filter = has_rate && m.rate_method == RateMethod::filter;
+    ContinuousSystem cs = continuous_filter(m, c);
+    if (by_filter) cs = with_rate_lag(cs, 0, lag_ft, sign);
+    ch.continuous = cs;
     if (m.filter == DrydenFilter::beal) {
       ch.system = beal_filter(m, c, dx);
       if (by_filter) ch.system = with_tustin_rate_lag(ch.system, lag_ft, sign);
     } else {
-      ContinuousSystem cs = continuous_filter(m, c);
-      if (by_filter) cs = with_rate_lag(cs, 0, lag_ft, sign);
       ch.system = discretize_exact(cs, dx);
       // One output: the innovations form has the same exact statistics with one normal per step
       // (the normal transform dominates the generator's cost, so one normal instead of several).

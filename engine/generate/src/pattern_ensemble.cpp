@@ -29,7 +29,7 @@ EnsembleDescription PatternEnsemble::description() const {
   d.method = Method::test_pattern;
   d.turbulence = turbulence_;
   d.grid = {dx_ft_, samples_};
-  for (Component c : components_) d.components.push_back({c, std::nullopt});
+  for (Component c : components_) d.components.push_back({c, std::nullopt, std::nullopt});
   return d;
 }
 

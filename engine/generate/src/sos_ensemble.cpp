@@ -80,7 +80,7 @@ EnsembleDescription SosEnsemble::description() const {
     for (const Segment& seg : s.segments) f.omega_centroid.push_back(seg.omega_centroid);
     f.band_edge_rad_per_ft = s.segments.empty() ? HUGE_VAL : s.segments.back().omega_hi;
     f.fixed_frequencies = config_.frequency_mode == FrequencyMode::fixed;
-    d.components.push_back({p.component(), std::move(f)});
+    d.components.push_back({p.component(), std::move(f), std::nullopt});
   }
   return d;
 }

@@ -29,6 +29,10 @@ struct ChannelModel {
   double sos_amplitude = 0;    ///< A of each term
   std::vector<double> sos_omega;  ///< the term frequencies (segment centroids) [rad/ft]
   std::int64_t skip_samples = 0;
+  /// Where the process the generator makes departs from the spec's sampled process (sigma, the
+  /// sampled spectrum, the lag-1 correlation), by how much and from which frequency; empty where
+  /// it does not (a forming-filter method within 1 % in sigma and 10 % in the spectrum).
+  std::string spec_departure;
   double n0_rice_per_ft() const;  ///< (1/2 pi) sqrt(m2_band / m0_band)
 };
 

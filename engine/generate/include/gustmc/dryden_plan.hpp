@@ -36,6 +36,7 @@ struct DrydenChannelPlan {
   bool has_rate = false;          ///< q on the w channel, r on the v channel
   Component rate = Component::q;
   DiscreteSystem system;          ///< output row 0 main, row 1 rate (filter method)
+  ContinuousSystem continuous;    ///< the filter `system` discretizes (Beal: the spec's it approximates)
   Matrix init;                    ///< Cholesky factor of the stationary covariance
   bool rate_by_difference = false;
   TailDelay delay{};              ///< n or m, d = n dx

@@ -1,6 +1,7 @@
 // What an EnsembleGenerator makes, as typed facts: the method, the spec point its spectra come
 // from, the sampling and, per component, what the method builds (a sum of sinusoids: its terms,
-// amplitude and line frequencies). The analysis compares the data with the process these describe.
+// amplitude and line frequencies; a forming filter: the discrete system it runs and the continuous
+// filter behind it). The analysis compares the data with the process these describe.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "gustmc/method.hpp"
 #include "gustmc/mil_spec.hpp"
 #include "gustmc/sample_grid.hpp"
+#include "gustmc/state_space.hpp"
 
 namespace gustmc {
 
@@ -23,9 +25,24 @@ struct SumOfSinusoidsFacts {
   bool fixed_frequencies = true;       ///< the centroids themselves (a line spectrum), else drawn per realization
 };
 
+/// One component of a forming-filter method: output `row` of `discrete` driven by unit white noise
+/// (what the generator runs, exactly discretized or Beal's recursions), and the continuous filter
+/// it realizes (exact, vk-rational) or approximates (Beal's recursions approximate the spec's). A
+/// rate by differences along the fuselage (Beal Eqs. 45-46) is rate_scale (y_s - y_{s-n}) of the
+/// channel's main output y (row 0), n = delay_samples.
+struct FormingFilterFacts {
+  DiscreteSystem discrete;
+  ContinuousSystem continuous;
+  int row = 0;
+  bool by_difference = false;
+  long delay_samples = 0;
+  double rate_scale = 0;  ///< sign / (n Dx) [1/ft]
+};
+
 struct ComponentDescription {
   Component component = Component::u;
-  std::optional<SumOfSinusoidsFacts> sos;  ///< the sum-of-sinusoids methods only
+  std::optional<SumOfSinusoidsFacts> sos;      ///< the sum-of-sinusoids methods only
+  std::optional<FormingFilterFacts> filter;    ///< the forming-filter methods only
 };
 
 struct EnsembleDescription {
