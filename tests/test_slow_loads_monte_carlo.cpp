@@ -63,17 +63,6 @@ const Study& study() {
   return s;
 }
 
-// Standard error of the ensemble mean square from the per-realization mean squares (independent
-// realizations: exact for the estimator, whatever the correlation within a record).
-double mean_square_se(const ChannelResult& c) {
-  const double R = double(c.realization_sigma.size());
-  double m = 0, v = 0;
-  for (double s : c.realization_sigma) m += s * s;
-  m /= R;
-  for (double s : c.realization_sigma) v += (s * s - m) * (s * s - m);
-  return std::sqrt(v / (R - 1) / R);
-}
-
 constexpr double kZ = 3.89;  // two-sided 1e-4
 
 // The analysis reports 95 % intervals (normal, 1.96 standard errors): |psd - mc| inside the same
@@ -95,7 +84,7 @@ PsdResponse psd_method(const RunConfig& cfg, double sigma_scale, double L_scale)
 TEST(LoadsMonteCarlo, SigmaAndAbarAgreeWithThePsdMethod) {
   const Study& s = study();
   const ChannelResult& nz = s.channel("delta_nz");
-  const double se = mean_square_se(nz);
+  const double se = stats::mean_square_se(nz);
   const PsdResponse right = psd_method(s.cfg, 1.0, 1.0);
   // sigma_y^2 inside the 1e-4 band of the Monte-Carlo mean square
   EXPECT_LE(std::fabs(nz.sigma_hat * nz.sigma_hat - right.m0), kZ * se)

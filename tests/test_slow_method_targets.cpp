@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gust_statistics.hpp"
 #include "gustmc/ensemble_analysis.hpp"
 #include "gustmc/ensemble_buffer.hpp"
 #include "gustmc/generator_factory.hpp"
@@ -50,15 +51,6 @@ AnalysisResults analyse(const RunConfig& cfg, const EnsembleDescription& compare
   return an.results();
 }
 
-double mean_square_se(const ChannelResult& c) {
-  const double R = double(c.realization_sigma.size());
-  double m = 0, v = 0;
-  for (double s : c.realization_sigma) m += s * s;
-  m /= R;
-  for (double s : c.realization_sigma) v += (s * s - m) * (s * s - m);
-  return std::sqrt(v / (R - 1) / R);
-}
-
 /// The largest |z| of the channel's sigma-hat^2 and its counts at 0 and 3 sigma_gen.
 struct Scores {
   double sigma = 0, n0 = 0, n3 = 0;
@@ -66,7 +58,7 @@ struct Scores {
 Scores scores(const ChannelResult& c, double dx) {
   Scores s;
   const double g2 = c.model.sigma_expected * c.model.sigma_expected;
-  s.sigma = (c.sigma_hat * c.sigma_hat - g2) / mean_square_se(c);
+  s.sigma = (c.sigma_hat * c.sigma_hat - g2) / stats::mean_square_se(c);
   auto count_z = [&](std::size_t k) {
     const double expected = c.rate_discrete_per_ft[k] * double(c.intervals) * dx;
     return (double(c.up[k]) - expected) / c.up_count_se[k];

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "gustmc/analysis_results.hpp"
 #include "gustmc/welch_psd.hpp"
 
 namespace gustmc::stats {
@@ -75,6 +76,18 @@ std::vector<double> sample_autocovariance(const T* x, std::size_t n, std::size_t
     c[k] = s / double(n - k);
   }
   return c;
+}
+
+/// Standard error of the ensemble mean square of an analysed channel from its per-realization
+/// mean squares (independent realizations: exact for the estimator, whatever the correlation
+/// within a record).
+inline double mean_square_se(const ChannelResult& c) {
+  const double R = double(c.realization_sigma.size());
+  double m = 0, v = 0;
+  for (double s : c.realization_sigma) m += s * s;
+  m /= R;
+  for (double s : c.realization_sigma) v += (s * s - m) * (s * s - m);
+  return std::sqrt(v / (R - 1) / R);
 }
 
 }  // namespace gustmc::stats

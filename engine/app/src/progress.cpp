@@ -89,16 +89,18 @@ void ProgressReporter::draw(bool final_draw) {
   std::fflush(out_);
 }
 
+bool ProgressReporter::draw_due(bool from_ticker) const {
+  if (mode_ == Mode::lines)
+    return line_due(done_.load(), last_line_done_, total_, since(last_line_), interval_s_);
+  // The bar: at most 10 draws a second from update(), and one a tick while nothing arrives.
+  return from_ticker ? since(last_draw_) >= 0.5 * tick_s_ : !drawn_ || since(last_draw_) >= 0.1;
+}
+
 void ProgressReporter::tick_loop() {
   std::unique_lock lock(mutex_);
   while (!finished_) {
     stop_cv_.wait_for(lock, std::chrono::duration<double>(tick_s_));
-    if (finished_) break;
-    if (mode_ == Mode::bar) {
-      if (since(last_draw_) >= 0.5 * tick_s_) draw(false);
-    } else if (line_due(done_.load(), last_line_done_, total_, since(last_line_), interval_s_)) {
-      draw(false);
-    }
+    if (!finished_ && draw_due(true)) draw(false);
   }
 }
 
@@ -106,12 +108,7 @@ void ProgressReporter::update(std::int64_t done) {
   if (mode_ == Mode::quiet) return;
   done_.store(done);
   std::lock_guard lock(mutex_);
-  if (finished_) return;
-  if (mode_ == Mode::bar) {
-    if (!drawn_ || since(last_draw_) >= 0.1) draw(false);
-  } else if (line_due(done, last_line_done_, total_, since(last_line_), interval_s_)) {
-    draw(false);
-  }
+  if (!finished_ && draw_due(false)) draw(false);
 }
 
 void ProgressReporter::finish(std::int64_t done) {

@@ -42,7 +42,8 @@ class ProgressReporter {
                        double since_last_s, double interval_s);
 
  private:
-  void draw(bool final_draw);  // with mutex_ held
+  void draw(bool final_draw);            // with mutex_ held
+  bool draw_due(bool from_ticker) const;  // with mutex_ held
   void tick_loop();
 
   std::int64_t total_;
