@@ -146,7 +146,9 @@ class Plan:
     """A generator plan, built once from a configuration and executed many times (FINUFFT's plan).
 
     ``Plan(config=None, **settings)``: ``config`` is a TOML file path, TOML text or a dict (nested
-    tables or dotted keys); ``settings`` are keys of ``gustmc run`` given as keyword arguments,
+    tables or dotted keys), which starts from the keys' own defaults; without it the plan starts
+    from the built-in job, as ``gustmc run`` without a file does (loads.model = "example-747").
+    ``settings`` are keys of ``gustmc run`` given as keyword arguments,
     applied after ``config`` as ``--set`` is: a dotted key (``**{"run.dx_ft": 4}``), a short name
     (``altitude_ft=5000``: the first of the sections turbulence, run, generator, output, analysis,
     loads, discrete_gust that has it) or ``section__name`` (``loads__model="none"``). Defaults,
@@ -164,7 +166,7 @@ class Plan:
 
     def __init__(self, config: ConfigSource = None, /, **settings: Any) -> None:
         f, text, source, items = _source(config)
-        self._core = _gustmc.PlanCore(f, text, source, items + _items(settings))
+        self._core = _gustmc.PlanCore(f, text, source, items + _items(settings), config is None)
 
     @classmethod
     def from_toml(cls, toml: Union[str, "os.PathLike[str]"], /, **settings: Any) -> "Plan":
@@ -175,7 +177,7 @@ class Plan:
     def _from(cls, src: Tuple[str, str, str, List[Tuple[str, Any]]], settings: Mapping[str, Any]) -> "Plan":
         self = cls.__new__(cls)
         f, text, source, items = src
-        self._core = _gustmc.PlanCore(f, text, source, items + _items(settings))
+        self._core = _gustmc.PlanCore(f, text, source, items + _items(settings), False)
         return self
 
     # ---- what the plan makes -------------------------------------------------------------
@@ -334,7 +336,7 @@ def run(config: ConfigSource = None, /, output: Union[None, str, "os.PathLike[st
     extra = dict(settings)
     if output is not None:
         extra["output.path"] = os.fspath(output)
-    r = _gustmc.run(f, text, source, items + _items(extra), bool(force), bool(progress))
+    r = _gustmc.run(f, text, source, items + _items(extra), config is None, bool(force), bool(progress))
     if r["analysis"] is not None:
         _with_rates(r["analysis"])
     return r
@@ -373,7 +375,7 @@ def mil_spec(**settings: Any) -> Dict[str, Any]:
     """The MIL-F-8785C / MIL-HDBK-1797 spec point of turbulence.* keys (model, spec, altitude_ft,
     airspeed_fps, wingspan_ft, probability, sigma_fps, w20_kt, ... with their metric twins):
     sigma_u/v/w_fps [ft/s], L_u/v/w_ft [ft], the altitude regime and the von Karman a/L."""
-    return _gustmc.resolve("", "", "", _items(settings))["parameters"]
+    return _gustmc.resolve("", "", "", _items(settings), True)["parameters"]
 
 
 def spectrum(omega_rad_per_ft: Union[float, Sequence[float], np.ndarray], /, component: str = "w",

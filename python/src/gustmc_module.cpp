@@ -88,11 +88,12 @@ ConfigValue to_config_value(const std::string& key, nb::handle v) {
 
 using Items = std::vector<std::pair<std::string, nb::object>>;
 
-/// The configuration of `gustmc run FILE --set ...`: the TOML file, then the TOML text, then the
-/// keys given one by one (later wins), each validated by name and type as it arrives.
+/// The configuration of `gustmc run [FILE] --set ...`: the built-in job where no configuration is
+/// given (`builtin`), else the keys' own defaults; then the TOML file, the TOML text and the keys
+/// given one by one (later wins), each validated by name and type as it arrives.
 RunSettings make_settings(const std::string& toml_file, const std::string& toml_text,
-                          const std::string& source, const Items& items) {
-  RunSettings s;
+                          const std::string& source, const Items& items, bool builtin) {
+  RunSettings s = builtin ? builtin_job_settings() : RunSettings{};
   if (!toml_file.empty()) s.merge_toml_file(toml_file);
   if (!toml_text.empty()) s.merge_toml(toml_text, source.empty() ? "<string>" : source);
   for (const auto& [key, value] : items) s.set(key, to_config_value(key, value));
@@ -202,8 +203,8 @@ struct PlanCore {
   std::shared_ptr<const EnsembleGenerator> generator;
 
   PlanCore(const std::string& toml_file, const std::string& toml_text, const std::string& source,
-           const Items& items)
-      : config(resolve_run_config(make_settings(toml_file, toml_text, source, items))),
+           const Items& items, bool builtin)
+      : config(resolve_run_config(make_settings(toml_file, toml_text, source, items, builtin))),
         generator(make_generator(config)) {}
 
   std::vector<std::string> component_names() const {
@@ -414,6 +415,7 @@ nb::dict channel_dict(const ChannelResult& c) {
   d["is_load"] = c.model.is_load;
   d["sigma_spec"] = c.model.sigma_spec;
   d["sigma_expected"] = c.model.sigma_expected;
+  d["spec_departure"] = c.model.spec_departure;
   d["sigma_hat"] = c.sigma_hat;
   d["sigma_ci_lo"] = c.sigma_ci_lo;
   d["sigma_ci_hi"] = c.sigma_ci_hi;
@@ -561,18 +563,18 @@ NB_MODULE(_gustmc, m) {
         "The built-in default configuration as TOML (gustmc run --print-default).");
   m.def("nearest_config_key", [](const std::string& key) { return nearest_config_key(key); });
   m.def("resolve", [](const std::string& toml_file, const std::string& toml_text,
-                      const std::string& source, const Items& items) {
-    const RunConfig c = resolve_run_config(make_settings(toml_file, toml_text, source, items));
+                      const std::string& source, const Items& items, bool builtin) {
+    const RunConfig c = resolve_run_config(make_settings(toml_file, toml_text, source, items, builtin));
     nb::dict d;
     d["parameters"] = parameters_dict(c.parameters);
     d["inputs"] = attribute_dict(c.inputs);
     return d;
-  }, "toml_file"_a, "toml_text"_a, "source"_a, "items"_a,
+  }, "toml_file"_a, "toml_text"_a, "source"_a, "items"_a, "builtin"_a,
   "Validates a configuration; returns its spec point and every input (defaults filled in).");
 
   nb::class_<PlanCore>(m, "PlanCore")
-      .def(nb::init<const std::string&, const std::string&, const std::string&, const Items&>(),
-           "toml_file"_a, "toml_text"_a, "source"_a, "items"_a)
+      .def(nb::init<const std::string&, const std::string&, const std::string&, const Items&, bool>(),
+           "toml_file"_a, "toml_text"_a, "source"_a, "items"_a, "builtin"_a)
       .def_prop_ro("components", &PlanCore::component_names)
       .def_prop_ro("samples", [](const PlanCore& p) { return p.generator->samples(); })
       .def_prop_ro("dx_ft", [](const PlanCore& p) { return p.generator->dx_ft(); })
@@ -606,8 +608,8 @@ NB_MODULE(_gustmc, m) {
       });
 
   m.def("run", [](const std::string& toml_file, const std::string& toml_text, const std::string& source,
-                  const Items& items, bool force, bool progress) {
-    RunConfig config = resolve_run_config(make_settings(toml_file, toml_text, source, items));
+                  const Items& items, bool builtin, bool force, bool progress) {
+    RunConfig config = resolve_run_config(make_settings(toml_file, toml_text, source, items, builtin));
     config.output.force = force;
     std::vector<std::string> warnings = resolution_warnings(config);
     std::shared_ptr<const EnsembleGenerator> generator = make_generator(config);
@@ -638,7 +640,7 @@ NB_MODULE(_gustmc, m) {
     d["warnings"] = warnings;
     d["analysis"] = s.analysis ? nb::object(results_dict(*s.analysis)) : nb::none();
     return d;
-  }, "toml_file"_a, "toml_text"_a, "source"_a, "items"_a, "force"_a, "progress"_a);
+  }, "toml_file"_a, "toml_text"_a, "source"_a, "items"_a, "builtin"_a, "force"_a, "progress"_a);
 
   m.def("analyze", [](const std::string& path, const std::vector<std::string>& overrides,
                       std::int64_t block_realizations) {
@@ -652,7 +654,7 @@ NB_MODULE(_gustmc, m) {
 
   m.def("spectrum", [](const std::string& component, const std::vector<double>& omega_rad_per_ft,
                        const Items& items) {
-    const RunConfig c = resolve_run_config(make_settings("", "", "", items));
+    const RunConfig c = resolve_run_config(make_settings("", "", "", items, true));
     const ComponentSpectrum s = ComponentSpectrum::make(parse_component(component), c.parameters);
     std::vector<double> phi(omega_rad_per_ft.size());
     for (std::size_t i = 0; i < phi.size(); ++i) {

@@ -46,7 +46,7 @@ def test_analyze_returns_arrays_and_tables(tmp_path):
     # sigma-hat within its own 95 % interval's reach of the target (32 records of 10 L each).
     assert w["sigma_ci_lo"] < w["sigma_expected"] * 1.1 and w["sigma_ci_hi"] > w["sigma_expected"] * 0.9
     assert np.all(w["rate_up_per_hour"] >= 0)
-    assert a["loads"], "the example 747 is the default loads model"
+    assert a["loads"], "the built-in job's loads model is the example 747"
     load = a["loads"][0]
     assert load["output"] == "delta_nz" and load["psd_a_bar"] > 0 and load["mc_a_bar"] > 0
     assert "sigma" in a["table"]

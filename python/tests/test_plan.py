@@ -89,7 +89,7 @@ def test_generate_equals_cli_bit_for_bit(cli, tmp_path, toml, name):
 def test_plan_from_kwargs_equals_plan_from_toml(tmp_path):
     a = gustmc.Plan.from_toml(SOS_TOML)
     b = gustmc.Plan(model="von-karman", altitude_ft=5000, probability=1e-3, method="sos-reinsch",
-                    components="uvwpqr", dx_ft=4, length_ft=8000, seed=11,
+                    components="uvwpqr", dx_ft=4, length_ft=8000, seed=11, loads__model="none",
                     **{"analysis.enabled": False})
     c = gustmc.Plan({"turbulence": {"altitude_ft": 5000.0}, "run.dx_ft": 4.0, "run.length_ft": 8000.0,
                      "run.seed": 11, "analysis": {"enabled": False}})
@@ -98,6 +98,11 @@ def test_plan_from_kwargs_equals_plan_from_toml(tmp_path):
         assert np.array_equal(bits(ha[k]), bits(hb[k]))
         assert np.array_equal(bits(ha[k]), bits(hc[k]))
     assert a.inputs == b.inputs == c.inputs
+    # As the CLI: without a configuration the built-in job (the example 747's loads study), with
+    # one (file, text, dict) the keys' own defaults.
+    assert gustmc.Plan().inputs["loads.model"] == "example-747"
+    assert gustmc.Plan({}).inputs["loads.model"] == "none"
+    assert gustmc.Plan.from_toml("[run]\nseed = 1\n").inputs["loads.model"] == "none"
 
 
 @pytest.mark.parametrize("toml,name", [(SOS_TOML, "sos"), (DRYDEN_TOML, "dryden")])
