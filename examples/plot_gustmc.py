@@ -3,7 +3,7 @@
 
     plot_gustmc.py FILE [FILE2 ...] --out DIR [--beal-csv OUTPUT_OF_beal_tradeoff]
 
-Each FILE is written by `gustmc run` and analysed by `gustmc analyze FILE` (or by `gustmc run`
+Each FILE is written by `gustmc run` and analysed by `gustmc analyze FILE --in-place` (or by `gustmc run`
 in-situ), or is a `gustmc discrete-gust` file; the layouts read here are those of
 docs/file-format.md (gustmc-ensemble with /analysis, gustmc-discrete-gust). One PNG per figure goes
 into DIR:
@@ -160,7 +160,7 @@ class GustFile:
                     f"'gustmc-ensemble')")
             if "analysis" not in f or attr(f["analysis"], "format") != "gustmc-analysis":
                 raise UsageError(
-                    f"{path}: has no /analysis group; run `gustmc analyze {path}` first")
+                    f"{path}: has no /analysis group; run `gustmc analyze {path} --in-place` first")
             an = f["analysis"]
             if attr(an, "format_version") != 1:
                 raise UsageError(f"{path}: /analysis format_version {attr(an, 'format_version')} "

@@ -60,8 +60,8 @@ run_checked("gustmc run (no analysis)" "${GUSTMC}" run --set run.realizations=16
             --set run.components=[\"u\",\"w\"] --set loads.model=none --force -o bare.h5)
 run_checked("gustmc discrete-gust" "${GUSTMC}" discrete-gust --set discrete_gust.f_g=1
             --set discrete_gust.gradient_count=6 --force -o gusts.h5)
-run_checked("gustmc analyze vk.h5" "${GUSTMC}" analyze vk.h5)
-run_checked("gustmc analyze dryden.h5" "${GUSTMC}" analyze dryden.h5)
+run_checked("gustmc analyze vk.h5" "${GUSTMC}" analyze vk.h5 --in-place)
+run_checked("gustmc analyze dryden.h5" "${GUSTMC}" analyze dryden.h5 --in-place)
 
 # A stand-in for the output of bench/beal_tradeoff (same table layout, two deltas and one SIMD row).
 file(WRITE "${WORK}/beal.txt" [=[
@@ -117,7 +117,7 @@ endforeach()
 # The clear errors: exit status 2 and a message that says what to do.
 execute_process(COMMAND "${python}" "${SCRIPT}" bare.h5 --out figs2 WORKING_DIRECTORY "${WORK}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 2 OR NOT err MATCHES "has no /analysis group; run `gustmc analyze bare.h5`")
+if(NOT rc EQUAL 2 OR NOT err MATCHES "has no /analysis group; run `gustmc analyze bare.h5 --in-place`")
   message(FATAL_ERROR "file without /analysis: expected exit 2 and the hint, got ${rc}:\n${out}${err}")
 endif()
 execute_process(COMMAND "${python}" "${SCRIPT}" beal.txt --out figs2 WORKING_DIRECTORY "${WORK}"

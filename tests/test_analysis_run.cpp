@@ -345,11 +345,11 @@ TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
   TempDir dir;
   run(small(dir / "a.h5"));
   const std::string bin = test::gustmc_binary();
-  auto r = test::run_command(bin + " analyze " + dir / "a.h5", dir / "out.txt");
+  auto r = test::run_command(bin + " analyze " + dir / "a.h5" + " -o " + dir / "b.h5", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("PSD method (CS-25.341(b)) vs Monte Carlo"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("delta_nz"), std::string::npos);
-  r = test::run_command(bin + " analyze " + dir / "missing.h5", dir / "out.txt");
+  r = test::run_command(bin + " analyze " + dir / "missing.h5" + " -o " + dir / "m.h5", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("missing.h5"), std::string::npos) << r.output;
   // --backend cuda where none can run: one message naming the key, nothing written
@@ -372,7 +372,7 @@ TEST(AnalysisRun, AnalyzeCommandReportsAndRejects) {
                   cuda_backend_available() ? "cuda" : "cpu-", 0),
               0u);
   }
-  r = test::run_command(bin + " analyze " + dir / "a.h5" + " --set run.seed=3", dir / "out.txt");
+  r = test::run_command(bin + " analyze " + dir / "a.h5" + " --in-place --set run.seed=3", dir / "out.txt");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("analysis.* and loads.* keys only"), std::string::npos) << r.output;
 }

@@ -1,5 +1,6 @@
 // gustmc command line: subcommands are registered by engine/cli/*_command.cpp.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -7,9 +8,15 @@
 #include "gustmc/cuda_analysis.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/generator_factory.hpp"
+#include "gustmc/interrupt.hpp"
 #include "gustmc/version.hpp"
 
 int main(int argc, char** argv) {
+  // Before anything slow (the CUDA probe, the set-up of a run): an interrupt then exits 130 at
+  // once, removing the temporary file of an output not yet committed (interrupt.hpp).
+  gustmc::install_interrupt_handlers();
+  // A file-size limit (ulimit -f) or a full disk must surface as a write error, not kill us.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"gustmc: batch Monte-Carlo atmospheric turbulence (Dryden / von Karman, "
                "MIL-F-8785C, Beal 1993)"};
   app.set_version_flag("--version", std::string(gustmc::version_string) + " (" +

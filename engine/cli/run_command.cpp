@@ -1,6 +1,4 @@
 // `gustmc run [CONFIG]`: an ensemble of gust histories streamed to one HDF5 file.
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,6 +7,7 @@
 #include "commands.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/generator_factory.hpp"
+#include "gustmc/interrupt.hpp"
 #include "gustmc/method.hpp"
 #include "gustmc/progress.hpp"
 #include "gustmc/run_config.hpp"
@@ -24,15 +23,8 @@ struct RunArgs {
   std::string output;
   std::string backend;
   bool quiet = false, force = false, print_default = false, list_methods = false, list_keys = false;
+  CLI::Option* output_option = nullptr;
 };
-
-std::atomic<bool> g_cancel{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
-
-extern "C" void on_signal(int sig) {
-  g_cancel.store(true);
-  std::signal(sig, SIG_DFL);  // a second Ctrl-C kills at once (the final name is still untouched)
-}
 
 /// --print-default, --list-methods, --list-keys; false when none was asked for.
 bool print_listing(const RunArgs& a) {
@@ -62,7 +54,7 @@ RunConfig config_from_arguments(const RunArgs& a) {
   RunSettings settings;
   if (!a.config_file.empty()) settings.merge_toml_file(a.config_file);
   for (const std::string& s : a.sets) settings.set_assignment(s);
-  if (!a.output.empty()) settings.set("output.path", a.output);
+  if (a.output_option->count() > 0) settings.set("output.path", a.output);  // "" is refused
   if (!a.backend.empty()) settings.set("generator.backend", a.backend);
   if (!a.range.empty()) {
     const auto [first, count] = parse_realization_range(a.range);
@@ -131,29 +123,12 @@ int run_run(const RunArgs& a) {
   const std::unique_ptr<EnsembleGenerator> generator = make_generator(config);
   if (!a.quiet) print_header(config, *generator);
 
-  g_cancel.store(false);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  // A file-size limit (ulimit -f) or a full disk must surface as a write error, not kill us.
-  std::signal(SIGXFSZ, SIG_IGN);
   ProgressReporter progress(config.realizations, stderr,
                             ProgressReporter::mode_for(stderr, a.quiet));
-  RunSummary summary;
-  try {
-    summary = run_with_analysis(config, *generator, &g_cancel,
-                                [&](std::int64_t done, std::int64_t) { progress.update(done); });
-  } catch (const Error& e) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (g_cancel.load()) {
-      std::fprintf(stderr, "\ngustmc: interrupted; '%s' was not written\n",
-                   config.output.path.c_str());
-      return 130;
-    }
-    throw;
-  }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  // SIGINT / SIGTERM (installed by main, interrupt.hpp) exit at once with the temporary file
+  // removed until the rename; the flag is set only once the file is complete.
+  const RunSummary summary = run_with_analysis(config, *generator, &interrupt_requested(),
+                                               [&](std::int64_t done, std::int64_t) { progress.update(done); });
   progress.finish(summary.write.stats.realizations);
   if (!a.quiet) print_summary(config, *generator, summary);
   return 0;
@@ -172,7 +147,8 @@ void add_run_command(CLI::App& app) {
   sub->add_option("--realizations", args->range,
                   "generate realizations A:B of the ensemble (bit-identical to those rows of the "
                   "full run)");
-  sub->add_option("--output,-o", args->output, "output file (same as --set output.path=FILE)");
+  args->output_option =
+      sub->add_option("--output,-o", args->output, "output file (same as --set output.path=FILE)");
   sub->add_option("--backend", args->backend,
                   "cpu | cuda | auto (same as --set generator.backend=...; auto: the GPU when one "
                   "is present and the method is ported)");

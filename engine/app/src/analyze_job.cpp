@@ -27,7 +27,11 @@ RunSettings recorded_settings(const std::vector<Attribute>& root, const std::vec
                                    [&](const ConfigKey& k) { return k.name == a.name; });
     if (!known) continue;
     std::visit([&](const auto& v) { settings.set(a.name, ConfigValue(v)); }, a.value);
-    if (a.name == "output.store") store = std::get<std::string>(a.value);
+    if (a.name == "output.store") {
+      const auto* s = std::get_if<std::string>(&a.value);
+      if (!s) throw Error(Errc::hdf5, "output.store", "the file's attribute is not a string");
+      store = *s;
+    }
   }
   for (const std::string& s : overrides) {
     if (s.rfind("analysis.", 0) != 0 && s.rfind("loads.", 0) != 0)
@@ -41,10 +45,13 @@ RunSettings recorded_settings(const std::vector<Attribute>& root, const std::vec
 
 }  // namespace
 
-FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<std::string>& overrides,
-                                   std::int64_t block_realizations,
-                                   const std::function<void(std::int64_t, std::int64_t)>& progress) {
+FileAnalysis analyze_ensemble(const std::string& path, const AnalyzeOptions& options) {
+  const std::vector<std::string>& overrides = options.overrides;
+  const std::int64_t block_realizations = options.block_realizations;
+  const auto& progress = options.progress;
   check_ensemble_file(path);  // format and version
+  if (options.in_place || !options.output.empty())  // before the work, not after it
+    check_analysis_target(path, {options.output, options.in_place, options.force});
   auto file = std::make_unique<EnsembleFileReader>(path);
   FileAnalysis out;
   std::string store;
@@ -79,8 +86,29 @@ FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<st
   }
   file.reset();  // closed before the file is opened for writing
   out.results = analysis.results();
-  write_analysis_file(path, out.results, "gustmc analyze");
+  if (options.in_place || !options.output.empty()) {
+    // The root's analysis.* / loads.* inputs become those of the analysis written.
+    std::vector<Attribute> root;
+    for (const Attribute& a : config.inputs)
+      if (a.name.rfind("analysis.", 0) == 0 || a.name.rfind("loads.", 0) == 0) root.push_back(a);
+    std::vector<std::string> remove;
+    for (const ConfigKey& k : run_config_keys())
+      if (k.name.rfind("analysis.", 0) == 0 || k.name.rfind("loads.", 0) == 0) remove.push_back(k.name);
+    write_analysis_file(path, {options.output, options.in_place, options.force}, out.results,
+                        "gustmc analyze", root, remove);
+  }
   return out;
+}
+
+FileAnalysis analyze_ensemble_file(const std::string& path, const std::vector<std::string>& overrides,
+                                   std::int64_t block_realizations,
+                                   const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  AnalyzeOptions o;
+  o.overrides = overrides;
+  o.block_realizations = block_realizations;
+  o.in_place = true;
+  o.progress = progress;
+  return analyze_ensemble(path, o);
 }
 
 }  // namespace gustmc

@@ -1,5 +1,11 @@
 #include "gustmc/analysis_file.hpp"
 
+#include <fcntl.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -8,6 +14,7 @@
 #include "gustmc/ensemble_buffer.hpp"
 #include "gustmc/error.hpp"
 #include "hdf5_support.hpp"
+#include "output_target.hpp"
 
 namespace gustmc {
 namespace {
@@ -208,14 +215,98 @@ void LoadsHistoryWriter::write(std::int64_t row, std::int64_t count,
   impl_->write(row, count, outputs, ld);
 }
 
-void write_analysis_file(const std::string& path, const AnalysisResults& results,
-                         const std::string& source) {
+namespace {
+
+/// A byte copy of `from` into the open file `to_fd`: a reflink where the file system shares
+/// extents, copy_file_range, else read / write.
+void copy_contents(const std::string& from, int to_fd, const std::string& to, const std::string& field) {
+  const int in = ::open(from.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) h5::fail(field, "cannot open '" + from + "'", errno);
+  struct Close {
+    int fd;
+    ~Close() { ::close(fd); }
+  } close_in{in};
+  struct stat st {};
+  if (::fstat(in, &st) != 0) h5::fail(field, "cannot stat '" + from + "'", errno);
+  (void)::fchmod(to_fd, st.st_mode & 07777);
+  if (::ioctl(to_fd, FICLONE, in) == 0) return;
+  off_t left = st.st_size;
+  bool by_range = true;
+  while (left > 0) {
+    ssize_t n = -1;
+    if (by_range) {
+      n = ::copy_file_range(in, nullptr, to_fd, nullptr, std::size_t(std::min<off_t>(left, off_t(1) << 30)), 0);
+      if (n < 0 && (errno == EXDEV || errno == ENOSYS || errno == EOPNOTSUPP || errno == EINVAL) &&
+          left == st.st_size) {
+        by_range = false;
+        continue;
+      }
+    } else {
+      static thread_local std::vector<char> buf(std::size_t(1) << 20);
+      n = ::read(in, buf.data(), buf.size());
+      for (ssize_t done = 0; n > 0 && done < n;) {
+        const ssize_t w = ::write(to_fd, buf.data() + done, std::size_t(n - done));
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) h5::fail(field, "cannot write '" + to + "'", w < 0 ? errno : EIO);
+        done += w;
+      }
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) h5::fail(field, "cannot copy '" + from + "' to '" + to + "'", errno);
+    if (n == 0) h5::fail(field, "'" + from + "' changed size while it was copied");
+    left -= n;
+  }
+}
+
+}  // namespace
+
+void check_analysis_target(const std::string& input, const AnalysisTarget& target) {
+  const std::string& path = target.in_place ? input : target.output;
+  const std::string field = target.in_place ? input : std::string("-o");
+  if (!target.in_place) {
+    struct stat a {}, b {};
+    if (!path.empty() && ::stat(input.c_str(), &a) == 0 && ::stat(path.c_str(), &b) == 0 &&
+        a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+      h5::fail(field, "'" + path + "' is the input file (use --in-place to replace its /analysis)");
+  }
+  io_detail::check_output_target(path, target.in_place || target.force, field);
+}
+
+void write_analysis_file(const std::string& input, const AnalysisTarget& target,
+                         const AnalysisResults& results, const std::string& source,
+                         const std::vector<Attribute>& root,
+                         const std::vector<std::string>& remove_root) {
   h5::quiet();
-  Handle file = h5::checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, path,
-                            "cannot open for writing the analysis");
-  write_analysis_group(file.get(), results, source);
-  H5Fflush(file.get(), H5F_SCOPE_GLOBAL);
-  if (!file.close()) h5::fail(path, "closing after writing /analysis failed", errno);
+  const std::string& path = target.in_place ? input : target.output;
+  const std::string field = target.in_place ? input : std::string("-o");
+  check_analysis_target(input, target);
+  io_detail::TemporaryOutput out(path, target.in_place || target.force, field);
+  const std::string& temp = out.temporary_path();
+  {
+    const int fd = ::open(temp.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0) h5::fail(field, "cannot open '" + temp + "'", errno);
+    try {
+      copy_contents(input, fd, temp, field);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    if (::close(fd) != 0) h5::fail(field, "cannot write '" + temp + "'", errno);
+  }
+  {
+    Handle file = h5::checked(H5Fopen(temp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, field,
+                              "cannot open the copy '" + temp + "' of '" + input + "'");
+    write_analysis_group(file.get(), results, source);
+    for (const std::string& name : remove_root) {
+      const bool kept = std::any_of(root.begin(), root.end(), [&](const Attribute& a) { return a.name == name; });
+      if (!kept && H5Aexists(file.get(), name.c_str()) > 0)
+        h5::check(H5Adelete(file.get(), name.c_str()), field, "cannot remove attribute '" + name + "'");
+    }
+    for (const Attribute& a : root) h5::write_attribute(file.get(), a, false, 0, field);
+    errno = 0;
+    if (!file.close()) h5::fail(field, "closing '" + temp + "' failed (disk full?)", errno ? errno : EIO);
+  }
+  out.commit(true);
 }
 
 }  // namespace gustmc

@@ -10,6 +10,7 @@
 
 #include "gustmc/error.hpp"
 #include "hdf5_support.hpp"
+#include "output_target.hpp"
 
 namespace gustmc {
 namespace {
@@ -111,37 +112,17 @@ void write_contents(hid_t file, const DiscreteGustSweep& w,
 
 void write_discrete_gust_file(const std::string& path, const DiscreteGustSweep& sweep,
                               const std::vector<Attribute>& provenance, bool force) {
-  namespace fs = std::filesystem;
   h5::quiet();
-  const fs::path target(path);
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    h5::fail(kField, "directory '" + dir.string() + "' does not exist");
-  if (fs::exists(target, ec) && !force)
-    h5::fail(kField, "'" + path + "' exists (use --force to overwrite it)");
-  std::string name =
-      ".";  // appended: GCC 12 reports a false -Wrestrict for "literal" + std::string
-  name.append(target.filename().string()).append(".tmp-").append(std::to_string(::getpid()));
-  const std::string temp = (dir / name).string();
-  try {
-    Handle file = h5::checked(H5Fcreate(temp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT),
+  io_detail::TemporaryOutput out(path, force, kField);
+  const std::string& temp = out.temporary_path();
+  {
+    Handle file = h5::checked(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
                               H5Fclose, kField, "cannot create '" + temp + "'");
     write_contents(file.get(), sweep, provenance);
     if (!file.close())
       h5::fail(kField, "closing '" + temp + "' failed (disk full?)", errno ? errno : EIO);
-    const int fd = ::open(temp.c_str(), O_RDONLY);
-    if (fd < 0) h5::fail(kField, "cannot open '" + temp + "' to sync it", errno);
-    const int rc = ::fsync(fd), err = errno;
-    ::close(fd);
-    if (rc != 0) h5::fail(kField, "fsync of '" + temp + "' failed", err);
-    if (std::rename(temp.c_str(), path.c_str()) != 0)
-      h5::fail(kField, "cannot rename '" + temp + "' to '" + path + "'", errno);
-  } catch (...) {
-    ::unlink(temp.c_str());
-    throw;
   }
+  out.commit(true);
 }
 
 }  // namespace gustmc

@@ -1,6 +1,13 @@
 // The gustmc-ensemble file outside the writer: its format check, attributes of an open file, and
 // the block reader of `gustmc analyze`.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <cmath>
 #include <string>
 
 #include "ensemble_writer_impl.hpp"
@@ -9,8 +16,18 @@ namespace gustmc {
 
 std::int64_t check_ensemble_file(const std::string& path) {
   quiet_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(Errc::io, path, "no such file" + (ec ? ": " + ec.message() : std::string()));
+  if (std::filesystem::is_directory(path, ec)) throw Error(Errc::io, path, "is a directory");
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw Error(Errc::io, path, std::string("cannot open: ") + std::strerror(errno));
+    ::close(fd);
+    throw Error(Errc::hdf5, path, "not an HDF5 file");
+  }
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) throw Error(Errc::hdf5, path, "not an HDF5 file");
+  if (!file.valid()) throw Error(Errc::hdf5, path, "cannot open the HDF5 file");
   auto bad = [&] { return Error(Errc::hdf5, path, "not a gustmc-ensemble file"); };
   if (H5Aexists(file.get(), "format") <= 0 || H5Aexists(file.get(), "format_version") <= 0)
     throw bad();
@@ -22,11 +39,20 @@ std::int64_t check_ensemble_file(const std::string& path) {
   H5free_memory(s);
   if (format != ensemble_format_name) throw bad();
   Handle va(H5Aopen(file.get(), "format_version", H5P_DEFAULT), H5Aclose);
+  Handle vt(H5Aget_type(va.get()), H5Tclose);
+  Handle vs(H5Aget_space(va.get()), H5Sclose);
+  // An integer scalar: a float 1.5 would read back converted to 1.
+  if (H5Tget_class(vt.get()) != H5T_INTEGER || H5Sget_simple_extent_npoints(vs.get()) != 1)
+    throw Error(Errc::hdf5, path, "attribute 'format_version' is not an integer");
   std::int64_t version = 0;
   if (H5Aread(va.get(), H5T_NATIVE_INT64, &version) < 0) throw bad();
-  if (version < 1 || version > ensemble_format_version)
+  if (version > ensemble_format_version)
     throw Error(Errc::hdf5, path,
                 "format_version " + std::to_string(version) + " is newer than this gustmc reads (" +
+                    std::to_string(ensemble_format_version) + ")");
+  if (version < 1)
+    throw Error(Errc::hdf5, path,
+                "format_version " + std::to_string(version) + " is not a valid version (1 to " +
                     std::to_string(ensemble_format_version) + ")");
   return version;
 }
@@ -97,7 +123,13 @@ EnsembleFileReader::EnsembleFileReader(const std::string& path) : impl_(std::mak
       for (std::size_t p = 0, q; p <= s->size(); p = q + 1) {
         q = s->find(',', p);
         if (q == std::string::npos) q = s->size();
-        if (q > p) m.components.push_back(parse_component(s->substr(p, q - p), "components"));
+        if (q <= p) continue;
+        const Component c = parse_component(s->substr(p, q - p), "components");
+        if (std::find(m.components.begin(), m.components.end(), c) != m.components.end())
+          throw Error(Errc::hdf5, path,
+                      "attribute 'components' = '" + *s + "' names '" +
+                          std::string(component_name(c)) + "' twice");
+        m.components.push_back(c);
       }
 }
 
@@ -130,10 +162,25 @@ std::int64_t EnsembleFileReader::samples() const { return integer_attribute(impl
 void EnsembleFileReader::read_block(std::int64_t r0, const BatchView<float>& v) {
   Impl& m = *impl_;
   const std::int64_t nb = v.n_realizations, samples = v.n_samples;
-  if (m.sets.empty())
-    for (Component c : m.components)
-      m.sets.push_back(h5::checked(H5Dopen2(m.file.get(), std::string(component_name(c)).c_str(), H5P_DEFAULT),
-                                   H5Dclose, m.path, "no dataset /" + std::string(component_name(c))));
+  if (m.sets.empty()) {
+    // Every dataset exactly realizations x samples: a smaller attribute would analyse part of
+    // the data without a word, a larger one read past its end.
+    const std::int64_t rows_attr = rows(), samples_attr = this->samples();
+    for (Component c : m.components) {
+      const std::string name(component_name(c));
+      m.sets.push_back(h5::checked(H5Dopen2(m.file.get(), name.c_str(), H5P_DEFAULT), H5Dclose,
+                                   m.path, "no dataset /" + name));
+      Handle sp(H5Dget_space(m.sets.back().get()), H5Sclose);
+      hsize_t dims[2] = {0, 0};
+      if (H5Sget_simple_extent_ndims(sp.get()) != 2 ||
+          H5Sget_simple_extent_dims(sp.get(), dims, nullptr) != 2 ||
+          dims[0] != hsize_t(rows_attr) || dims[1] != hsize_t(samples_attr))
+        throw Error(Errc::hdf5, m.path,
+                    "dataset /" + name + " is " + std::to_string(dims[0]) + " x " +
+                        std::to_string(dims[1]) + ", but the attributes realizations x samples say " +
+                        std::to_string(rows_attr) + " x " + std::to_string(samples_attr));
+    }
+  }
   m.rows.resize(static_cast<std::size_t>(nb * samples));
   for (std::size_t i = 0; i < m.components.size(); ++i) {
     float* dst = v[m.components[i]];
@@ -144,6 +191,15 @@ void EnsembleFileReader::read_block(std::int64_t r0, const BatchView<float>& v) 
     Handle ms(H5Screate_simple(2, count, nullptr), H5Sclose);
     h5::check(H5Dread(m.sets[i].get(), H5T_NATIVE_FLOAT, ms.get(), fs.get(), H5P_DEFAULT, m.rows.data()),
               m.path, "cannot read /" + std::string(component_name(m.components[i])));
+    // A NaN or infinite sample would make every statistic NaN: reported where it is.
+    for (std::size_t k = 0; k < m.rows.size(); ++k)
+      if (!std::isfinite(m.rows[k]))
+        throw Error(Errc::hdf5, m.path,
+                    "/" + std::string(component_name(m.components[i])) + " realization " +
+                        std::to_string(r0 + std::int64_t(k) / samples) + " (row), sample " +
+                        std::to_string(std::int64_t(k) % samples) + " is " +
+                        (std::isnan(m.rows[k]) ? "NaN" : "infinite") +
+                        ": the analysis needs finite samples");
     // [realization][sample] -> [sample][ld], in tiles of 16 x 16 for the caches.
     for (std::int64_t n0 = 0; n0 < samples; n0 += 16)
       for (std::int64_t q0 = 0; q0 < nb; q0 += 16)

@@ -24,34 +24,13 @@ Hdf5EnsembleWriter::Hdf5EnsembleWriter(const Hdf5WriterOptions& options)
                          {"created_utc", utc_now()}});
 }
 
-// The target is checked (an existing file without force, a missing directory) and the temporary
-// file ".<name>.tmp-<pid>" created in the target's directory: the rename in commit() is then
-// atomic, and nothing is ever under the final name before the file is complete.
+// The target is checked (a regular file or nothing; an existing one only with force) and the
+// temporary file ".<name>.tmp-<pid>" created in the target's directory (output_target.hpp): the
+// rename in commit() is then atomic, and nothing is ever under the final name before the file is
+// complete.
 void Hdf5EnsembleWriter::Impl::create_temporary_file() {
-  const fs::path target(options.path);
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    fail("directory '" + dir.string() + "' of '" + options.path + "' does not exist");
-  if (fs::is_directory(target, ec)) fail("'" + options.path + "' is a directory");
-  if (fs::exists(target, ec) && !options.force)
-    fail("'" + options.path + "' exists (use --force to overwrite it)");
-  std::string temp_name = ".";
-  temp_name += target.filename().string();
-  temp_name += ".tmp-";
-  temp_name += std::to_string(::getpid());
-  temp_path = (dir / temp_name).string();
-  {
-    // Created here first so that an unwritable directory reports errno, not an HDF5 stack.
-    const int fd = ::open(temp_path.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
-    if (fd < 0) {
-      const int err = errno;
-      temp_path.clear();  // not ours: never unlink it
-      fail("cannot create a file in '" + dir.string() + "'", err);
-    }
-    ::close(fd);
-  }
+  output = std::make_unique<TemporaryOutput>(options.path, options.force, "output.path");
+  temp_path = output->temporary_path();
 }
 
 // Chunks: whole rows (all samples of a realization) when a row fits the target; rows per chunk a
@@ -372,17 +351,8 @@ void Hdf5EnsembleWriter::commit() {
   errno = 0;
   ok &= m.file.close();
   if (!ok) fail("closing '" + m.temp_path + "' failed (disk full?)", errno ? errno : EIO);
-  if (m.options.fsync) fsync_path(m.temp_path, O_RDONLY);
-  std::error_code ec;
-  if (!m.options.force && fs::exists(m.options.path, ec))
-    fail("'" + m.options.path + "' appeared during the run (use --force to overwrite it)");
-  if (std::rename(m.temp_path.c_str(), m.options.path.c_str()) != 0)
-    fail("cannot rename '" + m.temp_path + "' to '" + m.options.path + "'", errno);
+  m.output->commit(m.options.fsync);
   m.committed = true;
-  if (m.options.fsync) {
-    fs::path dir = fs::path(m.options.path).parent_path();
-    fsync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
-  }
 }
 
 }  // namespace gustmc

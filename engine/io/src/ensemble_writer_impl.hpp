@@ -26,6 +26,7 @@
 #include "gustmc/ensemble_buffer.hpp"
 #include "gustmc/error.hpp"
 #include "hdf5_support.hpp"
+#include "output_target.hpp"
 
 namespace gustmc {
 namespace io_detail {
@@ -121,6 +122,7 @@ struct Staging {
 
 struct Hdf5EnsembleWriter::Impl {
   Hdf5WriterOptions options;
+  std::unique_ptr<TemporaryOutput> output;  ///< removes the temporary file unless committed
   std::string temp_path;
   bool committed = false;
   hsize_t chunk[2] = {1, 1};
@@ -246,8 +248,7 @@ struct Hdf5EnsembleWriter::Impl {
     if (committed) return;
     for (Handle& d : datasets) d.reset();
     generator_group.reset();
-    file.reset();
-    if (!temp_path.empty()) ::unlink(temp_path.c_str());
+    file.reset();  // closed before `output` removes the temporary file
   }
 };
 

@@ -62,9 +62,27 @@ class LoadsHistoryWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Writes `results` as /analysis into the existing ensemble file `path` (replacing an existing
-/// group) and flushes it. Throws Error(io | hdf5, path, ...).
-void write_analysis_file(const std::string& path, const AnalysisResults& results,
-                         const std::string& source);
+/// Where write_analysis_file puts the new /analysis.
+struct AnalysisTarget {
+  std::string output;     ///< the file written: a copy of the input with the new /analysis
+  bool in_place = false;  ///< replace the input itself (output ignored)
+  bool force = false;     ///< replace an existing regular file `output`
+};
+
+/// The checks write_analysis_file makes of its target before anything is written (the output is
+/// not the input, nothing or a regular file is there, an existing one only with force), to be
+/// made before a long analysis. Throws Error(io, ...).
+void check_analysis_target(const std::string& input, const AnalysisTarget& target);
+
+/// Writes a copy of the ensemble file `input` whose /analysis is `results` (an existing one
+/// replaced) and whose root attributes `root` replace those of the same names; every name in
+/// `remove_root` that `root` does not set is removed. The copy is made under a temporary name
+/// beside the target, fsynced and renamed onto it: the target holds the old file or the new one,
+/// never a partial one, and `input` is never modified unless `target.in_place`. Throws
+/// Error(io | hdf5, ...).
+void write_analysis_file(const std::string& input, const AnalysisTarget& target,
+                         const AnalysisResults& results, const std::string& source,
+                         const std::vector<Attribute>& root = {},
+                         const std::vector<std::string>& remove_root = {});
 
 }  // namespace gustmc
