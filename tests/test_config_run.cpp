@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "gustmc/error.hpp"
 #include "gustmc/generator_factory.hpp"
@@ -164,6 +166,46 @@ TEST(RunConfig, UnknownValuesAndOutOfRangeNumbers) {
   error_of([&] { with({"turbulence.sigma_fps=3", "turbulence.probability=1e-3"}); },
            "turbulence.sigma_fps");
   error_of([&] { with({"generator.omega_max_rad_per_ft=-1"}); }, "generator.omega_max_rad_per_ft");
+  // Every pair of keys that set the same quantity, in --set, in one file or across both.
+  const std::vector<std::pair<const char*, const char*>> twins = {
+      {"turbulence.altitude_ft=100", "turbulence.altitude_m=30"},
+      {"turbulence.airspeed_fps=500", "turbulence.airspeed_mps=150"},
+      {"turbulence.wingspan_ft=100", "turbulence.wingspan_m=30"},
+      {"turbulence.sigma_fps=3", "turbulence.sigma_mps=1"},
+      {"run.dx_ft=4", "run.dx_m=1"},
+      {"run.length_ft=4000", "run.length_m=1000"},
+      {"run.length_ft=4000", "run.duration_s=8"},
+      {"generator.terms=50", "generator.fraction=0.02"}};
+  for (const auto& [a, b] : twins) {
+    const std::string field = std::string(b).substr(0, std::string(b).find('='));
+    const std::string second = std::string(a).substr(0, std::string(a).find('='));
+    try {
+      with({a, b});
+      ADD_FAILURE() << a << " with " << b << " accepted";
+    } catch (const Error& e) {
+      EXPECT_TRUE(e.field() == field || e.field() == second) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+    }
+    // Dotted keys at the top of a file: one table, no redefinition (the parse itself is valid).
+    const std::string both = std::string(a) + "\n" + b + "\n";
+    try {
+      with({}, both.c_str());
+      ADD_FAILURE() << both << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+    }
+    const std::string first = std::string(a) + "\n";
+    EXPECT_THROW(with({b}, first.c_str()), Error)
+        << a << " in the file, " << b << " by --set";
+  }
+  EXPECT_NO_THROW(with({"generator.terms=0", "generator.fraction=0.02"}));  // 0: from fraction
+  // first_realization past 2^48 - realizations (no signed overflow on the way: 2^63 - 16 + 1000).
+  for (const char* f : {"run.first_realization=9223372036854775792", "run.first_realization=281474976710000"})
+    EXPECT_NE(error_of([&] { with({f}); }, "run.first_realization").find("2^48"), std::string::npos);
+  EXPECT_NO_THROW(with({"run.first_realization=281474976709656"}));  // 2^48 - 1000
+  EXPECT_NE(error_of([&] { with({"turbulence.airspeed_fps=1e300"}); }, "turbulence.airspeed_fps")
+                .find("(0, 10^4] ft/s"),
+            std::string::npos);
 }
 
 // The Dryden recursions run in float32 (the EnsembleGenerator output type): float64 is refused

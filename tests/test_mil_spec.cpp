@@ -140,7 +140,11 @@ TEST(MilSpec, RejectsBadInput) {
                   "[0, 80000] ft");
   auto in = high(5000.0, 1e-3);
   in.airspeed_fps = 0.0;
-  expect_rejected([&] { turbulence_parameters(in); }, "turbulence.airspeed_fps", "(0, inf) ft/s");
+  expect_rejected([&] { turbulence_parameters(in); }, "turbulence.airspeed_fps", "(0, 10^4] ft/s");
+  in.airspeed_fps = 1e300;  // finite, but the loads model built from V would overflow
+  expect_rejected([&] { turbulence_parameters(in); }, "turbulence.airspeed_fps", "(0, 10^4] ft/s");
+  in.airspeed_fps = 1e4;
+  EXPECT_NO_THROW(turbulence_parameters(in));
   in = high(5000.0, 1e-3);
   in.airspeed_fps = nan;
   expect_rejected([&] { turbulence_parameters(in); }, "turbulence.airspeed_fps", "finite");

@@ -101,12 +101,13 @@ TEST(SpectrumCommand, BadInputNamesTheFieldAndExitsNonZero) {
     const char* expect;
   };
   for (const Bad& b : {Bad{"spectrum --altitude -5", "turbulence.altitude_ft: -5 is outside [0, 80000] ft"},
-                       Bad{"spectrum --airspeed 0", "turbulence.airspeed_fps: 0 is outside (0, inf) ft/s"},
+                       Bad{"spectrum --airspeed 0", "turbulence.airspeed_fps: 0 is outside (0, 10^4] ft/s"},
                        Bad{"spectrum --probability 3e-3", "turbulence.probability: 0.003 is not a MIL-F-8785C exceedance level"},
                        Bad{"spectrum --model karman", "--model: unknown model 'karman' (allowed: dryden, von-karman)"},
                        Bad{"spectrum --fraction 0.3", "generator.fraction"},
                        Bad{"spectrum --tail upper-bound", "--omega-max: required by --tail upper-bound"},
                        Bad{"spectrum --components x", "unknown component 'x' (allowed: u, v, w, p, q, r)"},
+                       Bad{"spectrum --components u u", "--components: 'u' is given twice"},
                        Bad{"spectrum --altitude nan", "turbulence.altitude_ft"}}) {
     const Result r = run(b.args);
     EXPECT_NE(r.status, 0) << b.args;

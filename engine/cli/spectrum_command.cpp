@@ -1,5 +1,6 @@
 // `gustmc spectrum`: sigma and L at a spec point, the power each tail policy drops, and the
 // equal-power segment table (CSV) for u, v, w, p.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -72,7 +73,12 @@ int run_spectrum(const SpectrumArgs& a) {
     throw Error(Errc::invalid_input, "--omega-max", "required by --tail upper-bound (rad/ft)");
 
   std::vector<Component> comps;
-  for (const auto& c : a.components) comps.push_back(parse_component(c, "--components"));
+  for (const auto& c : a.components) {
+    const Component comp = parse_component(c, "--components");
+    if (std::find(comps.begin(), comps.end(), comp) != comps.end())
+      throw Error(Errc::invalid_input, "--components", "'" + c + "' is given twice");
+    comps.push_back(comp);
+  }
 
   std::FILE* info = a.csv == "-" ? stderr : stdout;
   std::fprintf(info,

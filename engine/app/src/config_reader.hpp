@@ -57,8 +57,8 @@ class Reader {
       if (given(key)) {
         if (chosen)
           throw Error(Errc::invalid_input, key,
-                      std::string("give only one of ") + spellings.begin()->first + " and its " +
-                          "variants (also given: " + chosen + ")");
+                      std::string("sets the same quantity as ") + chosen +
+                          ": give one of them, not both");
         chosen = key;
         factor = f;
       }

@@ -47,6 +47,10 @@ void resolve_generator(const Reader& r, RunConfig& c) {
   require(std::isfinite(g.fraction) && g.fraction >= 1e-6 && g.fraction <= 0.5,
           "generator.fraction", g.fraction, "[1e-6, 0.5]");
   g.terms = r.integer("generator.terms");
+  if (g.terms > 0 && r.given("generator.fraction"))
+    throw Error(Errc::invalid_input, "generator.terms",
+                "give generator.terms > 0 or generator.fraction, not both (both set the number "
+                "of SoS terms)");
   require(g.terms >= 0 && g.terms <= 1000000, "generator.terms", static_cast<double>(g.terms),
           "[0, 10^6]");
   g.tail = parse_tail_policy(r.string("generator.tail_policy"));
@@ -118,7 +122,8 @@ void resolve_sampling(const Reader& r, RunConfig& c) {
   require(c.realizations >= 1 && c.realizations < (std::int64_t{1} << 40), "run.realizations",
           static_cast<double>(c.realizations), "[1, 2^40)");
   const std::int64_t first = r.integer("run.first_realization");
-  require(first >= 0 && first + c.realizations <= (std::int64_t{1} << 48), "run.first_realization",
+  // first <= 2^48 - realizations: no sum that could overflow (realizations < 2^40).
+  require(first >= 0 && first <= (std::int64_t{1} << 48) - c.realizations, "run.first_realization",
           static_cast<double>(first), "[0, 2^48 - realizations]");
   c.first_realization = static_cast<std::uint64_t>(first);
   const std::int64_t seed = r.integer("run.seed");

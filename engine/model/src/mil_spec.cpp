@@ -119,8 +119,10 @@ TurbulenceParameters turbulence_parameters(const TurbulenceInput& in) {
   check_finite(in.wingspan_ft, "turbulence.wingspan_ft");
   require(in.altitude_ft >= 0.0 && in.altitude_ft <= max_altitude_ft, "turbulence.altitude_ft",
           in.altitude_ft, "[0, 80000] ft (height above ground level)");
-  require(in.airspeed_fps > 0.0, "turbulence.airspeed_fps", in.airspeed_fps,
-          "(0, inf) ft/s (true airspeed)");
+  // An upper bound far above any aircraft (10^4 ft/s is about Mach 9 at sea level): larger values
+  // only overflow the loads model built from V (its state matrix scales with V / c).
+  require(in.airspeed_fps > 0.0 && in.airspeed_fps <= 1e4, "turbulence.airspeed_fps",
+          in.airspeed_fps, "(0, 10^4] ft/s (true airspeed)");
   require(in.wingspan_ft > 0.0, "turbulence.wingspan_ft", in.wingspan_ft, "(0, inf) ft");
 
   const double h = in.altitude_ft;
