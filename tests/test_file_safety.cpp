@@ -343,6 +343,68 @@ std::pair<int, double> interrupt_after(const std::vector<std::string>& args, dou
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), s};
 }
 
+// Limits checked before anything is created: a file larger than the free space, buffers larger
+// than the memory; each refusal names the key, both sizes and the limit, at once.
+TEST(FileSafety, RunRefusesWhatDoesNotFitBeforeStarting) {
+  TempDir dir;
+  struct Case {
+    std::string args;
+    std::vector<const char*> words;
+  };
+  const Case cases[] = {
+      {"--set run.realizations=1000000000000",
+       {"run.realizations: 1000000000000 realizations need a file of about", "TB (estimate)",
+        "free on the file system of"}},
+      {"--set run.length_ft=4e9 --set run.realizations=2",
+       {"run.length_ft: the run's buffers need about", "of memory (estimate", "available"}},
+  };
+  for (const Case& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CommandResult r = gustmc(dir, "run " + c.args + " -o " + dir / "x.h5");
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const char* w : c.words) EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
+    EXPECT_LT(s, 10.0) << c.args;
+    EXPECT_TRUE(entries(dir).empty()) << c.args;
+  }
+}
+
+/// The "(X MB," of the run's header line.
+double header_megabytes(const std::string& out) {
+  const auto arrow = out.find(" -> ");
+  const auto open = out.find(" (", arrow);
+  return arrow == std::string::npos || open == std::string::npos ? -1 : std::atof(out.c_str() + open + 2);
+}
+
+// The header's file size within 3 % of the file written, with and without the loads histories
+// and /analysis, statistics only; and the work (samples, term-samples) shown up front.
+TEST(FileSafety, HeaderEstimatesTheFileWritten) {
+  TempDir dir;
+  const std::string common = "run --set run.realizations=100 --set run.length_ft=40000 --set output.fsync=false ";
+  for (const std::string extra : {"", "--set loads.store_histories=false", "--set analysis.enabled=false",
+                                  "--set output.store=statistics --set output.keep_histories=8",
+                                  "--set run.components=w --set run.realizations=37"}) {
+    const CommandResult r = gustmc(dir, common + extra + " --force -o " + dir / "e.h5");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double estimate = header_megabytes(r.output) * 1e6;
+    const double actual = double(std::filesystem::file_size(dir / "e.h5"));
+    EXPECT_NEAR(estimate, actual, std::max(0.03 * actual, 150e3)) << extra << "\n" << r.output;
+    EXPECT_NE(r.output.find("work: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("term-samples"), std::string::npos) << r.output;
+  }
+  // 10^6 terms per component: told before the plan of 10^6 terms is built (the run is then
+  // interrupted: nothing written).
+  const std::vector<std::string> cmd = {test::gustmc_binary(), "run", "--set", "generator.fraction=1e-6",
+                                        "--set", "run.realizations=1", "-o", dir / "never.h5"};
+  const auto [rc, waited] = interrupt_after(cmd, 1.0, SIGINT, dir / "log.txt");
+  const std::string log = bytes_of(dir / "log.txt");
+  EXPECT_EQ(rc, 130) << log;
+  EXPECT_NE(log.find("planning 1e+06 terms per component: 1.5e+11 term-samples, a long run"),
+            std::string::npos)
+      << log;
+  EXPECT_FALSE(std::filesystem::exists(dir / "never.h5"));
+}
+
 // SIGINT or SIGTERM at any moment before the rename (process start, set-up, generation): exit
 // 128 + signal within a moment, the existing file under the name untouched, no temporary file.
 TEST(FileSafety, InterruptBeforeTheRenameLeavesTheNameUntouched) {

@@ -1,4 +1,5 @@
 // `gustmc run [CONFIG]`: an ensemble of gust histories streamed to one HDF5 file.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -66,13 +67,11 @@ RunConfig config_from_arguments(const RunArgs& a) {
   return config;
 }
 
-void print_header(const RunConfig& config, const EnsembleGenerator& generator) {
-  const double bytes = static_cast<double>(config.realizations) *
-                       static_cast<double>(generator.samples()) *
-                       static_cast<double>(config.components.size()) * 4.0;
+void print_header(const RunConfig& config, const EnsembleGenerator& generator, const RunEstimate& e) {
   std::fprintf(stderr,
                "gustmc run: %s %s, h = %g ft, V = %g ft/s, %s (%s); %lld realizations "
-               "[%llu, %llu) x %lld samples (Dx = %g ft) of %zu components -> %s (%.1f MB)\n",
+               "[%llu, %llu) x %lld samples (Dx = %g ft) of %zu components -> %s (%.4g MB, %lld "
+               "rows stored)\n",
                std::string(model_name(config.parameters.model)).c_str(),
                std::string(spec_name(config.parameters.spec)).c_str(),
                config.parameters.altitude_ft, config.parameters.airspeed_fps,
@@ -81,7 +80,13 @@ void print_header(const RunConfig& config, const EnsembleGenerator& generator) {
                static_cast<unsigned long long>(config.first_realization),
                static_cast<unsigned long long>(config.first_realization + config.realizations),
                static_cast<long long>(generator.samples()), generator.dx_ft(),
-               config.components.size(), config.output.path.c_str(), bytes / 1e6);
+               config.components.size(), config.output.path.c_str(), e.file_bytes / 1e6,
+               static_cast<long long>(e.stored_realizations));
+  // The work, so that a long run (many terms, long records) shows as one before it starts.
+  std::fprintf(stderr, "  work: %.3g samples", e.samples);
+  if (e.term_samples > 0) std::fprintf(stderr, ", %.3g term-samples", e.term_samples);
+  std::fprintf(stderr, "; buffers %.4g MB (blocks of %lld, %d threads)\n", e.memory_bytes / 1e6,
+               static_cast<long long>(e.block_realizations), e.threads);
 }
 
 void print_summary(const RunConfig& config, const EnsembleGenerator& generator, const RunSummary& summary) {
@@ -120,8 +125,21 @@ int run_run(const RunArgs& a) {
   const RunConfig config = config_from_arguments(a);
   for (const std::string& w : resolution_warnings(config))
     std::fprintf(stderr, "gustmc: warning: %s\n", w.c_str());
+  if (!a.quiet && is_sum_of_sinusoids(config.generator.method)) {
+    // Building the plan of K terms takes long for large K: the work is told before it.
+    const double terms = config.generator.terms > 0
+                             ? double(config.generator.terms)
+                             : std::floor(1.0 / config.generator.fraction + 1e-9) -
+                                   (config.generator.tail == TailPolicy::drop_last ? 1 : 0);
+    const double term_samples = terms * double(config.grid.samples) * double(config.realizations) *
+                                double(config.components.size());
+    if (terms >= 1e4 || term_samples >= 1e13)
+      std::fprintf(stderr, "gustmc run: planning %.3g terms per component: %.3g term-samples, a long run\n",
+                   terms, term_samples);
+  }
   const std::unique_ptr<EnsembleGenerator> generator = make_generator(config);
-  if (!a.quiet) print_header(config, *generator);
+  const RunEstimate estimate = estimate_run(config, *generator);
+  if (!a.quiet) print_header(config, *generator, estimate);
 
   ProgressReporter progress(config.realizations, stderr,
                             ProgressReporter::mode_for(stderr, a.quiet));

@@ -2,9 +2,16 @@
 // beside it, and the statistics-only path on a device backend.
 #include "gustmc/run_job.hpp"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <thread>
 #include <future>
 #include <memory>
 
@@ -186,7 +193,132 @@ EnsembleWriteSummary write_with_device_analysis(const RunConfig& config, const E
   return out;
 }
 
+/// Bytes readable from a /proc or /sys file holding one number ("max" or missing: -1).
+double number_in_file(const char* path) {
+  std::ifstream in(path);
+  double v = -1;
+  if (!(in >> v)) return -1;
+  return v;
+}
+
+/// The memory a new process may take: MemAvailable, and the cgroup v2 limit less its usage.
+double available_memory_bytes() {
+  double avail = -1;
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (meminfo >> key >> kib >> unit)
+    if (key == "MemAvailable:") avail = kib * 1024;
+  const double limit = number_in_file("/sys/fs/cgroup/memory.max");
+  const double used = number_in_file("/sys/fs/cgroup/memory.current");
+  if (limit > 0 && used >= 0 && (avail < 0 || limit - used < avail)) avail = limit - used;
+  return avail;
+}
+
+std::string megabytes(double bytes) {
+  char b[64];
+  if (bytes >= 1e12) std::snprintf(b, sizeof b, "%.3g TB", bytes / 1e12);
+  else if (bytes >= 1e9) std::snprintf(b, sizeof b, "%.3g GB", bytes / 1e9);
+  else std::snprintf(b, sizeof b, "%.3g MB", bytes / 1e6);
+  return b;
+}
+
 }  // namespace
+
+RunEstimate estimate_run(const RunConfig& config, const EnsembleGenerator& generator) {
+  RunEstimate e;
+  const double N = double(generator.samples());
+  const std::vector<Component> comps = generator.components();
+  const double C = double(comps.size());
+  const bool statistics_only = config.output.store == OutputSettings::Store::statistics;
+  e.stored_realizations = config.analysis.enabled && statistics_only ? config.output.keep_histories
+                                                                      : config.realizations;
+  const Hdf5WriterOptions wo = writer_options(config, generator, e.stored_realizations);
+  const auto [chunk_rows, chunk_columns] = Hdf5EnsembleWriter::chunk_shape(wo);
+  e.threads = config.threads;
+  if (e.threads <= 0) {
+    const char* omp = std::getenv("OMP_NUM_THREADS");
+    e.threads = omp && std::atoi(omp) > 0 ? std::atoi(omp) : int(std::thread::hardware_concurrency());
+    e.threads = std::max(e.threads, 1);
+  }
+  e.block_realizations = config.block_realizations > 0
+                             ? config.block_realizations
+                             : auto_block_realizations(generator, chunk_rows, config.threads);
+  e.block_realizations = std::min(e.block_realizations, config.realizations);
+  const double R = double(config.realizations), S = double(e.stored_realizations);
+  e.samples = R * N * C;
+  for (const ComponentDescription& d : generator.description().components)
+    if (d.sos) e.term_samples += double(d.sos->terms) * N * R;
+
+  // The datasets: whole chunks (an edge chunk is stored whole), 4 KiB-aligned when written
+  // directly, each chunk's index entry.
+  double file = 0;
+  if (S > 0) {
+    const double cr = double(chunk_rows), cc = double(chunk_columns);
+    const double chunks = std::ceil(S / cr) * std::ceil(N / cc);
+    file += C * chunks * (cr * cc * 4 + 4096 + 64);
+  }
+  // /loads: chunks of ~4 MiB of whole rows (LoadsHistoryWriter), per output.
+  double outputs = 0, block_outputs = 0;
+  if (config.analysis.enabled) {
+    const std::optional<LoadsModel> loads = make_loads_model(config.loads, generator.description());
+    if (loads) {
+      outputs = loads->system.n_outputs;
+      block_outputs = outputs;
+      if (loads->store_histories && S > 0) {
+        const double lr = std::clamp(std::floor(double(std::int64_t{4} << 20) / (4 * N)), 1.0, S);
+        file += outputs * std::ceil(S / lr) * (lr * N * 4 + 64);
+      }
+    }
+    // /analysis: per channel its spectra, autocovariance, levels and per-realization sigma, and
+    // the headers of its ~40 small datasets.
+    const double channels = C + outputs;
+    const double bins = double(config.analysis.welch_segment / 2 + 1);
+    file += channels * (8 * (6 * bins + 3 * double(config.analysis.max_lag + 1) +
+                             30 * double(config.analysis.levels_sigma.size()) + R) +
+                        40 * 300.0);
+  }
+  file += 64e3;  // root and generator attributes, segment tables, superblock, B-tree nodes
+  e.file_bytes = file;
+
+  // Two chunk-shaped staging blocks and one granule buffer per thread (C components), two
+  // blocks of loads responses, the chunk cache of a partly written chunk per component.
+  const double B = double(e.block_realizations);
+  e.memory_bytes = (2 * B + 16.0 * e.threads) * N * C * 4 + 2 * B * N * block_outputs * 4 +
+                   (S > 0 ? C * double(chunk_rows) * double(chunk_columns) * 4 : 0);
+  return e;
+}
+
+void check_run_limits(const RunConfig& config, const RunEstimate& e) {
+  // The output's file system: the temporary file needs the whole size (an existing output is
+  // freed only by the rename).
+  if (config.output.compression == Compression::none) {
+    namespace fs = std::filesystem;
+    fs::path dir = fs::path(config.output.path).parent_path();
+    if (dir.empty()) dir = ".";
+    struct statvfs st {};
+    if (::statvfs(dir.c_str(), &st) == 0) {
+      const double free_bytes = double(st.f_bavail) * double(st.f_frsize);
+      if (e.file_bytes > free_bytes)
+        throw Error(Errc::invalid_input, "run.realizations",
+                    std::to_string(config.realizations) + " realizations need a file of about " +
+                        megabytes(e.file_bytes) + " (estimate), more than the " +
+                        megabytes(free_bytes) + " free on the file system of '" + dir.string() +
+                        "' (output.path)");
+    }
+  }
+  const double avail = available_memory_bytes();
+  if (avail > 0 && e.memory_bytes > avail) {
+    // The key to change: the record length when even the smallest blocks do not fit.
+    const bool record = config.block_realizations == 0 || e.memory_bytes > 2 * avail;
+    throw Error(Errc::invalid_input, record ? "run.length_ft" : "run.block_realizations",
+                "the run's buffers need about " + megabytes(e.memory_bytes) +
+                    " of memory (estimate: blocks of " + std::to_string(e.block_realizations) +
+                    " realizations, " + std::to_string(e.threads) + " threads), more than the " +
+                    megabytes(avail) + " available");
+  }
+}
 
 EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config, const EnsembleGenerator& generator,
                                          const std::atomic<bool>* cancel,
@@ -240,6 +372,7 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config, const Ensemble
 RunSummary run_with_analysis(const RunConfig& config, const EnsembleGenerator& generator,
                              const std::atomic<bool>* cancel,
                              std::function<void(std::int64_t, std::int64_t)> progress) {
+  check_run_limits(config, estimate_run(config, generator));  // before any file or buffer
   RunSummary out;
   const bool statistics_only = config.output.store == OutputSettings::Store::statistics;
   if (!config.analysis.enabled) {

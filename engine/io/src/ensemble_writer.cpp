@@ -35,20 +35,23 @@ void Hdf5EnsembleWriter::Impl::create_temporary_file() {
 
 // Chunks: whole rows (all samples of a realization) when a row fits the target; rows per chunk a
 // multiple of the engine's granule, so every block the engine writes covers whole chunks.
-void Hdf5EnsembleWriter::Impl::choose_chunk_shape() {
+std::pair<std::int64_t, std::int64_t> Hdf5EnsembleWriter::chunk_shape(const Hdf5WriterOptions& options) {
   const std::int64_t row_bytes = options.samples * static_cast<std::int64_t>(sizeof(float));
   const auto chunk_target = static_cast<std::int64_t>(options.chunk_mib * 1048576.0);
   const std::int64_t rm = std::max<std::int64_t>(options.row_multiple, 1);
   if (row_bytes <= chunk_target) {
     std::int64_t rows = chunk_target / row_bytes;
     rows = rows >= rm ? rows / rm * rm : rows;
-    chunk[0] = static_cast<hsize_t>(
-        std::clamp<std::int64_t>(rows, 1, std::max<std::int64_t>(options.realizations, 1)));
-    chunk[1] = static_cast<hsize_t>(options.samples);
-  } else {
-    chunk[0] = 1;
-    chunk[1] = static_cast<hsize_t>(std::max<std::int64_t>(chunk_target / 4, 1));
+    return {std::clamp<std::int64_t>(rows, 1, std::max<std::int64_t>(options.realizations, 1)),
+            options.samples};
   }
+  return {1, std::max<std::int64_t>(chunk_target / 4, 1)};
+}
+
+void Hdf5EnsembleWriter::Impl::choose_chunk_shape() {
+  const auto [rows, columns] = chunk_shape(options);
+  chunk[0] = static_cast<hsize_t>(rows);
+  chunk[1] = static_cast<hsize_t>(columns);
   // No rows at all (only statistics kept): empty contiguous datasets, which still carry the
   // attributes.
   direct_chunks = !empty() && options.compression == Compression::none &&

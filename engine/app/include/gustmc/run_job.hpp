@@ -54,6 +54,26 @@ EnsembleWriteSummary write_ensemble_hdf5(
     std::function<void(std::int64_t, std::int64_t)> progress = {},
     const EnsembleWriteExtras& extras = {});
 
+/// What a run will take, before it starts (estimate_run).
+struct RunEstimate {
+  std::int64_t stored_realizations = 0;  ///< rows of the datasets
+  std::int64_t block_realizations = 0;   ///< realizations per block
+  int threads = 1;
+  double file_bytes = 0;    ///< the output file as written: chunks (edge chunks whole), /loads, /analysis
+  double memory_bytes = 0;  ///< the run's buffers: staging blocks, granule buffers, loads blocks
+  double samples = 0;       ///< realizations x samples x components generated
+  double term_samples = 0;  ///< sum-of-sinusoids terms x samples x realizations (0 for filters)
+};
+
+/// The estimate of `gustmc run`'s file and memory from the configuration and the generator
+/// (docs/options.md#blocks-threads-and-memory), within a few per cent of the file written.
+RunEstimate estimate_run(const RunConfig& config, const EnsembleGenerator& generator);
+
+/// Refuses (Error(invalid_input), naming the key, both sizes and the limit) a run whose file
+/// exceeds the free space of the output's file system (uncompressed output) or whose buffers
+/// exceed the memory available (MemAvailable, and the cgroup's limit where one is set).
+void check_run_limits(const RunConfig& config, const RunEstimate& estimate);
+
 /// What `gustmc run` did: the file written and, with analysis.enabled, the in-situ analysis.
 struct RunSummary {
   EnsembleWriteSummary write;

@@ -20,6 +20,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gustmc/block_sink.hpp"
@@ -67,6 +68,8 @@ class Hdf5EnsembleWriter final : public BlockSink, private GranuleConsumer {
 
   std::int64_t chunk_rows() const noexcept;
   std::int64_t chunk_columns() const noexcept;
+  /// The chunk shape {rows, columns} a writer with `options` chooses (before any file exists).
+  static std::pair<std::int64_t, std::int64_t> chunk_shape(const Hdf5WriterOptions& options);
   const std::string& temporary_path() const noexcept;
   /// The open HDF5 file (an hid_t), for drivers that add their own groups before commit().
   std::int64_t file_id() const noexcept;
