@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "commands.hpp"
 #include "gustmc/cuda_analysis.hpp"
@@ -34,6 +35,10 @@ int main(int argc, char** argv) {
   } catch (const gustmc::Error& e) {
     std::fprintf(stderr, "gustmc: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "gustmc: error: out of memory (the run's buffers scale with "
+                         "run.length_ft, run.block_realizations and run.threads)\n");
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gustmc: error: %s\n", e.what());
     return 1;
