@@ -250,7 +250,7 @@ TEST(FileSafety, AnalyzeRefusesInconsistentOrNonFiniteData) {
 
 const std::string kPattern =
     "run --quiet --set generator.method=test-pattern --set run.components=u --set "
-    "run.realizations=40 --set run.length_ft=400 --set output.fsync=false ";
+    "run.realizations=40 --set run.length_ft=400 --set output.fsync=false --set loads.model=none ";
 
 TEST(FileSafety, RunReplacesRegularFilesOnly) {
   TempDir dir;
@@ -413,7 +413,7 @@ TEST(FileSafety, InterruptBeforeTheRenameLeavesTheNameUntouched) {
   // sos-exact-libm (std::sin per term-sample) runs for minutes at this size.
   const std::vector<std::string> cmd = {test::gustmc_binary(), "run", "--quiet", "--force",
                                         "--set", "generator.method=sos-exact-libm",
-                                        "--set", "run.components=u",
+                                        "--set", "run.components=u", "--set", "loads.model=none",
                                         "--set", "run.realizations=4000", "-o", dir / "keep.h5"};
   for (int sig : {SIGINT, SIGTERM})
     for (double delay : {0.0, 0.02, 0.2, 0.5, 1.0}) {
