@@ -175,7 +175,8 @@ TEST(RunConfig, UnknownValuesAndOutOfRangeNumbers) {
       {"run.dx_ft=4", "run.dx_m=1"},
       {"run.length_ft=4000", "run.length_m=1000"},
       {"run.length_ft=4000", "run.duration_s=8"},
-      {"generator.terms=50", "generator.fraction=0.02"}};
+      {"generator.terms=50", "generator.fraction=0.02"},
+      {"discrete_gust.gradients_ft=[30, 350]", "discrete_gust.gradient_count=5"}};
   for (const auto& [a, b] : twins) {
     const std::string field = std::string(b).substr(0, std::string(b).find('='));
     const std::string second = std::string(a).substr(0, std::string(a).find('='));

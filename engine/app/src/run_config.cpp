@@ -249,6 +249,10 @@ void resolve_discrete_gust(const Reader& r, RunConfig& c) {
   for (double h : d.gradients_ft)
     require(std::isfinite(h) && h >= kGustGradientMinFt && h <= kGustGradientMaxFt,
             "discrete_gust.gradients_ft", h, "[30, 350] ft (CS-25.341(a)(3))");
+  if (!d.gradients_ft.empty() && r.given("discrete_gust.gradient_count"))
+    throw Error(Errc::invalid_input, "discrete_gust.gradient_count",
+                "give discrete_gust.gradients_ft or discrete_gust.gradient_count, not both (both "
+                "set the gradients swept)");
   const std::int64_t n = r.integer("discrete_gust.gradient_count");
   require(n >= 2 && n <= 10000, "discrete_gust.gradient_count", double(n), "[2, 10000]");
   d.gradient_count = int(n);
