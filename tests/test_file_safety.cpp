@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "ensemble_h5.hpp"
+#include "gustmc/interrupt.hpp"
+#include "output_target.hpp"
 
 namespace gustmc {
 namespace {
@@ -430,6 +432,40 @@ TEST(FileSafety, InterruptBeforeTheRenameLeavesTheNameUntouched) {
       EXPECT_EQ(bytes_of(dir / "keep.h5"), "old");
       EXPECT_EQ(entries(dir), std::vector<std::string>{"keep.h5"}) << sig << " " << delay;
     }
+}
+
+// The commit point, deterministically: in a child with the handlers installed, a signal raised
+// while the temporary file is written, or just before commit() (its fsync comes first), exits 130
+// with the temporary file removed and the old file in place; raised after commit() (the rename
+// done) it only sets the flag, and the child ends normally with the new file.
+TEST(FileSafety, TheRenameIsTheCommitPoint) {
+  TempDir dir;
+  enum class When { writing, before_commit, after_commit };
+  for (When when : {When::writing, When::before_commit, When::after_commit}) {
+    { std::ofstream(dir / "out.h5") << "old"; }
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      install_interrupt_handlers();
+      io_detail::TemporaryOutput out(dir / "out.h5", true, "output.path");
+      { std::ofstream(out.temporary_path()) << "new"; }
+      if (when == When::writing) ::raise(SIGINT);
+      if (when == When::before_commit) ::raise(SIGTERM);
+      out.commit(true);
+      if (when == When::after_commit) ::raise(SIGINT);
+      ::_exit(interrupt_requested().load() ? 7 : 0);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    const int rc = WEXITSTATUS(status);
+    switch (when) {
+      case When::writing: EXPECT_EQ(rc, 130); break;
+      case When::before_commit: EXPECT_EQ(rc, 143); break;
+      case When::after_commit: EXPECT_EQ(rc, 7); break;  // finished, the flag set
+    }
+    EXPECT_EQ(bytes_of(dir / "out.h5"), when == When::after_commit ? "new" : "old");
+    EXPECT_EQ(entries(dir), std::vector<std::string>{"out.h5"});
+  }
 }
 
 }  // namespace
