@@ -1,6 +1,5 @@
 // `gustmc run [CONFIG]`: an ensemble of gust histories streamed to one HDF5 file.
-#include <atomic>
-#include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,6 +8,7 @@
 #include "commands.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/generator_factory.hpp"
+#include "gustmc/interrupt.hpp"
 #include "gustmc/method.hpp"
 #include "gustmc/progress.hpp"
 #include "gustmc/run_config.hpp"
@@ -25,15 +25,8 @@ struct RunArgs {
   std::string backend;
   bool quiet = false, force = false;
   ListingFlags listings;
+  CLI::Option* output_option = nullptr;
 };
-
-std::atomic<bool> g_cancel{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
-
-extern "C" void on_signal(int sig) {
-  g_cancel.store(true);
-  std::signal(sig, SIG_DFL);  // a second Ctrl-C kills at once (the final name is still untouched)
-}
 
 /// The file, --set, -o, --backend and --realizations, in that order of precedence.
 RunConfig config_from_arguments(const RunArgs& a) {
@@ -41,7 +34,7 @@ RunConfig config_from_arguments(const RunArgs& a) {
   RunSettings settings = a.config_file.empty() ? builtin_job_settings() : RunSettings{};
   if (!a.config_file.empty()) settings.merge_toml_file(a.config_file);
   for (const std::string& s : a.sets) settings.set_assignment(s);
-  if (!a.output.empty()) settings.set("output.path", a.output);
+  if (a.output_option->count() > 0) settings.set("output.path", a.output);  // "" is refused
   if (!a.backend.empty()) settings.set("generator.backend", a.backend);
   if (!a.range.empty()) {
     const auto [first, count] = parse_realization_range(a.range);
@@ -53,13 +46,11 @@ RunConfig config_from_arguments(const RunArgs& a) {
   return config;
 }
 
-void print_header(const RunConfig& config, const EnsembleGenerator& generator) {
-  const double bytes = static_cast<double>(config.realizations) *
-                       static_cast<double>(generator.samples()) *
-                       static_cast<double>(config.components.size()) * 4.0;
+void print_header(const RunConfig& config, const EnsembleGenerator& generator, const RunEstimate& e) {
   std::fprintf(stderr,
                "gustmc run: %s %s, h = %g ft, V = %g ft/s, %s (%s); %lld realizations "
-               "[%llu, %llu) x %lld samples (Dx = %g ft) of %zu components -> %s (%.1f MB)\n",
+               "[%llu, %llu) x %lld samples (Dx = %g ft) of %zu components -> %s (%.4g MB, %lld "
+               "rows stored)\n",
                std::string(model_name(config.parameters.model)).c_str(),
                std::string(spec_name(config.parameters.spec)).c_str(),
                config.parameters.altitude_ft, config.parameters.airspeed_fps,
@@ -68,7 +59,13 @@ void print_header(const RunConfig& config, const EnsembleGenerator& generator) {
                static_cast<unsigned long long>(config.first_realization),
                static_cast<unsigned long long>(config.first_realization + config.realizations),
                static_cast<long long>(generator.samples()), generator.dx_ft(),
-               config.components.size(), config.output.path.c_str(), bytes / 1e6);
+               config.components.size(), config.output.path.c_str(), e.file_bytes / 1e6,
+               static_cast<long long>(e.stored_realizations));
+  // The work, so that a long run (many terms, long records) shows as one before it starts.
+  std::fprintf(stderr, "  work: %.3g samples", e.samples);
+  if (e.term_samples > 0) std::fprintf(stderr, ", %.3g term-samples", e.term_samples);
+  std::fprintf(stderr, "; buffers %.4g MB (blocks of %lld, %d threads)\n", e.memory_bytes / 1e6,
+               static_cast<long long>(e.block_realizations), e.threads);
 }
 
 void print_summary(const RunConfig& config, const EnsembleGenerator& generator, const RunSummary& summary) {
@@ -107,32 +104,28 @@ int run_run(const RunArgs& a) {
   const RunConfig config = config_from_arguments(a);
   for (const std::string& w : resolution_warnings(config))
     std::fprintf(stderr, "gustmc: warning: %s\n", w.c_str());
+  if (!a.quiet && is_sum_of_sinusoids(config.generator.method)) {
+    // Building the plan of K terms takes long for large K: the work is told before it.
+    const double terms = config.generator.terms > 0
+                             ? double(config.generator.terms)
+                             : std::floor(1.0 / config.generator.fraction + 1e-9) -
+                                   (config.generator.tail == TailPolicy::drop_last ? 1 : 0);
+    const double term_samples = terms * double(config.grid.samples) * double(config.realizations) *
+                                double(config.components.size());
+    if (terms >= 1e4 || term_samples >= 1e13)
+      std::fprintf(stderr, "gustmc run: planning %.3g terms per component: %.3g term-samples, a long run\n",
+                   terms, term_samples);
+  }
   const std::unique_ptr<EnsembleGenerator> generator = make_generator(config);
-  if (!a.quiet) print_header(config, *generator);
+  const RunEstimate estimate = estimate_run(config, *generator);
+  if (!a.quiet) print_header(config, *generator, estimate);
 
-  g_cancel.store(false);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  // A file-size limit (ulimit -f) or a full disk must surface as a write error, not kill us.
-  std::signal(SIGXFSZ, SIG_IGN);
   ProgressReporter progress(config.realizations, stderr,
                             ProgressReporter::mode_for(stderr, a.quiet));
-  RunSummary summary;
-  try {
-    summary = run_with_analysis(config, *generator, &g_cancel,
-                                [&](std::int64_t done, std::int64_t) { progress.update(done); });
-  } catch (const Error& e) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (g_cancel.load()) {
-      std::fprintf(stderr, "\ngustmc: interrupted; '%s' was not written\n",
-                   config.output.path.c_str());
-      return 130;
-    }
-    throw;
-  }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  // SIGINT / SIGTERM (installed by main, interrupt.hpp) exit at once with the temporary file
+  // removed until the rename; the flag is set only once the file is complete.
+  const RunSummary summary = run_with_analysis(config, *generator, &interrupt_requested(),
+                                               [&](std::int64_t done, std::int64_t) { progress.update(done); });
   progress.finish(summary.write.stats.realizations);
   if (!a.quiet) print_summary(config, *generator, summary);
   return 0;
@@ -151,7 +144,8 @@ void add_run_command(CLI::App& app) {
   sub->add_option("--realizations", args->range,
                   "generate realizations A:B of the ensemble (bit-identical to those rows of the "
                   "full run)");
-  sub->add_option("--output,-o", args->output, "output file (same as --set output.path=FILE)");
+  args->output_option =
+      sub->add_option("--output,-o", args->output, "output file (same as --set output.path=FILE)");
   sub->add_option("--backend", args->backend,
                   "cpu | cuda | auto (same as --set generator.backend=...; auto: the GPU when one "
                   "is present and the method is ported)");
