@@ -6,7 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <hdf5.h>
+
 #include "ensemble_h5.hpp"
+#include "gustmc/analyze_job.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/method.hpp"
 #include "gustmc/run_config.hpp"
@@ -168,6 +171,36 @@ TEST(CliContract, DrydenTurbulenceGetsTheExactFilters) {
   EXPECT_EQ(f.attr_string("/", "method"), "dryden-exact");
   ASSERT_TRUE(f.has_link("analysis"));
   EXPECT_FALSE(f.has_link("analysis/loads"));  // a file without loads.model attaches none
+}
+
+// Files written while loads.model = "auto" existed record it; gustmc analyze reads it by the rule
+// it stood for (the example 747 where w came from a spectrum), and refuses it nowhere else.
+TEST(CliContract, RecordedAutoLoadsModelIsReadByItsRule) {
+  Cli cli;
+  const std::string path = cli.out / "old.h5";
+  const CommandResult r = cli.gustmc("run --quiet --set run.components=u,w --set run.realizations=16 "
+                                     "--set run.length_ft=20000 --set analysis.enabled=false -o " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  {  // rewrite the recorded loads.model as such a file holds it
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Adelete(f, "loads.model"), 0);
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+    const hid_t sp = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "loads.model", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    const char* value = "auto";
+    ASSERT_GE(H5Awrite(a, t, &value), 0);
+    H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    H5Fclose(f);
+  }
+  EXPECT_EQ(H5File(path).attr_string("/", "loads.model"), "auto");
+  const FileAnalysis fa = analyze_ensemble(path, AnalyzeOptions{});
+  EXPECT_EQ(fa.config.loads.model, LoadsModelKind::example_747);
+  EXPECT_FALSE(fa.results.loads.empty());
 }
 
 }  // namespace

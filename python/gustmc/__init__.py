@@ -355,11 +355,15 @@ def _toml_literal(v: Any) -> str:
     raise ValueError("cannot write %r as a TOML value" % (v,))
 
 
-def analyze(path: Union[str, "os.PathLike[str]"], /, block_realizations: int = 0,
+def analyze(path: Union[str, "os.PathLike[str]"], /, output: Optional[Union[str, "os.PathLike[str]"]] = None,
+            in_place: bool = False, force: bool = False, block_realizations: int = 0,
             **settings: Any) -> Dict[str, Any]:
     """``gustmc analyze PATH``: the analysis of a stored gustmc-ensemble file with the
     configuration recorded in it (analysis.* keys may be overridden, e.g. ``levels_sigma=[0, 1,
-    2, 3]``), also written into the file as /analysis, as the CLI does.
+    2, 3]``). The file is never modified unless asked: ``output`` writes a copy of it with the
+    new /analysis (``force`` replaces an existing one), ``in_place=True`` replaces the file's own
+    /analysis through such a copy and a rename (``gustmc analyze -o OUT`` / ``--in-place``);
+    neither writes nothing.
 
     Returns plain data and NumPy arrays: ``channels[name]`` with sigma_hat (and its 95 % interval),
     the Welch PSD (``omega_rad_per_ft``, ``psd_hat``, ``psd_target``, ``psd_expected``), the
@@ -368,7 +372,11 @@ def analyze(path: Union[str, "os.PathLike[str]"], /, block_realizations: int = 0
     and SoS predictions; ``loads``: the PSD method of CS-25.341(b) beside Monte Carlo per output
     (a table: one dict per output); ``table``: the CLI's printed table."""
     overrides = ["%s=%s" % (_full_key(k), _toml_literal(v)) for k, v in settings.items()]
-    return _with_rates(_gustmc.analyze(os.fspath(path), overrides, int(block_realizations)))
+    if output is not None and in_place:
+        raise ValueError("output: give output or in_place=True, not both")
+    return _with_rates(_gustmc.analyze(os.fspath(path), overrides, int(block_realizations),
+                                       os.fspath(output) if output is not None else "",
+                                       bool(in_place), bool(force)))
 
 
 def mil_spec(**settings: Any) -> Dict[str, Any]:

@@ -643,14 +643,19 @@ NB_MODULE(_gustmc, m) {
   }, "toml_file"_a, "toml_text"_a, "source"_a, "items"_a, "builtin"_a, "force"_a, "progress"_a);
 
   m.def("analyze", [](const std::string& path, const std::vector<std::string>& overrides,
-                      std::int64_t block_realizations) {
-    FileAnalysis fa = interruptible([&](const std::atomic<bool>*) {
-      return analyze_ensemble_file(path, overrides, block_realizations);
-    });
+                      std::int64_t block_realizations, const std::string& output, bool in_place,
+                      bool force) {
+    AnalyzeOptions o;
+    o.overrides = overrides;
+    o.block_realizations = block_realizations;
+    o.output = output;  // "" and !in_place: nothing is written, the input is never modified
+    o.in_place = in_place;
+    o.force = force;
+    FileAnalysis fa = interruptible([&](const std::atomic<bool>*) { return analyze_ensemble(path, o); });
     nb::dict d = results_dict(fa.results);
     d["parameters"] = parameters_dict(fa.config.parameters);
     return d;
-  }, "path"_a, "overrides"_a, "block_realizations"_a);
+  }, "path"_a, "overrides"_a, "block_realizations"_a, "output"_a, "in_place"_a, "force"_a);
 
   m.def("spectrum", [](const std::string& component, const std::vector<double>& omega_rad_per_ft,
                        const Items& items) {

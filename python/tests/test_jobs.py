@@ -38,7 +38,9 @@ def test_analyze_returns_arrays_and_tables(tmp_path):
     out = tmp_path / "loads.h5"
     gustmc.run(output=out, components="uvw", dx_ft=4, length_ft=40000, realizations=32, seed=5,
                **{"analysis.enabled": False})
+    before = out.read_bytes()
     a = gustmc.analyze(out, levels_sigma=[0, 1, 2, 3])
+    assert out.read_bytes() == before, "analyze without output or in_place modified its input"
     assert a["realizations"] == 32 and a["method"] == "sos-reinsch"
     w = a["channels"]["w"]
     assert isinstance(w["psd_hat"], np.ndarray) and w["psd_hat"].size > 10
@@ -51,7 +53,19 @@ def test_analyze_returns_arrays_and_tables(tmp_path):
     assert load["output"] == "delta_nz" and load["psd_a_bar"] > 0 and load["mc_a_bar"] > 0
     assert "sigma" in a["table"]
     with h5py.File(out, "r") as f:
+        assert "analysis" not in f
+    copy = tmp_path / "analysed.h5"
+    gustmc.analyze(out, output=copy, levels_sigma=[0, 1, 2, 3])
+    assert out.read_bytes() == before
+    with h5py.File(copy, "r") as f:
         assert "analysis" in f and f["analysis/w/level"].shape == (4,)
+    with pytest.raises(OSError):            # an existing output without force
+        gustmc.analyze(out, output=copy)
+    gustmc.analyze(out, in_place=True, levels_sigma=[0, 2])
+    with h5py.File(out, "r") as f:
+        assert f["analysis/w/level"].shape == (2,)
+    with pytest.raises(ValueError, match="output"):
+        gustmc.analyze(out, output=copy, in_place=True)
     with pytest.raises(ValueError, match="analysis.levels_sigma"):
         gustmc.analyze(out, levels_sigma=[0, 50])
     with pytest.raises(OSError):

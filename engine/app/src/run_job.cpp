@@ -20,7 +20,7 @@
 #include "gustmc/ensemble_file.hpp"
 #include "gustmc/error.hpp"
 #include "gustmc/generator_factory.hpp"
-#include "gustmc/version.hpp"
+#include "gustmc/provenance.hpp"
 
 namespace gustmc {
 namespace {
@@ -44,56 +44,6 @@ Hdf5WriterOptions writer_options(const RunConfig& config, const EnsembleGenerato
   wo.force = config.output.force;
   wo.row_multiple = realization_granule(generator);
   return wo;
-}
-
-/// The root attributes that make the file self-describing (docs/file-format.md): provenance, the
-/// run's range and sampling, the spec point.
-std::vector<Attribute> provenance_attributes(const RunConfig& config, const EnsembleGenerator& generator,
-                                             std::int64_t stored) {
-  const TurbulenceParameters& tp = config.parameters;
-  std::string comps;
-  for (Component c : generator.components()) {
-    if (!comps.empty()) comps += ',';
-    comps += component_name(c);
-  }
-  return {
-      {"gustmc_version", std::string(version_string)},
-      {"git_commit", std::string(git_commit)},
-      {"components", comps},
-      {"samples", generator.samples()},
-      {"realizations", stored},                   // rows of the datasets
-      {"run_realizations", config.realizations},  // realizations generated (and analysed)
-      {"first_realization", static_cast<std::int64_t>(config.first_realization)},
-      {"seed", static_cast<std::int64_t>(config.seed)},
-      {"dx_ft", generator.dx_ft()},
-      {"dt_s", generator.dx_ft() / tp.airspeed_fps},
-      {"method", std::string(method_name(generator.method()))},
-      {"backend", generator.backend()},
-      {"model", std::string(model_name(tp.model))},
-      {"spec", std::string(spec_name(tp.spec))},
-      {"regime", std::string(regime_name(tp.regime))},
-      {"altitude_ft", tp.altitude_ft},
-      {"airspeed_fps", tp.airspeed_fps},
-      {"wingspan_ft", tp.wingspan_ft},
-      {"sigma_u_fps", tp.sigma_u_fps},
-      {"sigma_v_fps", tp.sigma_v_fps},
-      {"sigma_w_fps", tp.sigma_w_fps},
-      {"L_u_ft", tp.L_u_ft},
-      {"L_v_ft", tp.L_v_ft},
-      {"L_w_ft", tp.L_w_ft},
-      {"vk_a_over_L", von_karman_a_over_L(tp.vk_constant)},
-      {"layout", std::string("one float32 dataset per component, [realization][sample]; sample n "
-                             "is at x = n dx_ft along the path; realization i of the file is "
-                             "realization first_realization + i of the ensemble")},
-  };
-}
-
-/// The inputs of the run that made the ensemble (every key but the discrete-gust job's).
-std::vector<Attribute> ensemble_inputs(const RunConfig& config) {
-  std::vector<Attribute> out;
-  for (const Attribute& a : config.inputs)
-    if (a.name.rfind("discrete_gust.", 0) != 0) out.push_back(a);
-  return out;
 }
 
 EnsembleRunOptions run_options(const RunConfig& config, const EnsembleGenerator& generator,
@@ -330,8 +280,8 @@ EnsembleWriteSummary write_ensemble_hdf5(const RunConfig& config, const Ensemble
   const auto t_setup = std::chrono::steady_clock::now();
   const Hdf5WriterOptions wo = writer_options(config, generator, stored);
   Hdf5EnsembleWriter writer(wo);
-  writer.write_root_attributes(provenance_attributes(config, generator, stored));
-  writer.write_root_attributes(ensemble_inputs(config));
+  writer.write_root_attributes(ensemble_provenance_attributes(config, generator, stored));
+  writer.write_root_attributes(ensemble_input_attributes(config));
   writer.write_generator_attributes(generator.attributes());
   const EnsembleRunOptions ro = run_options(config, generator, writer, cancel, std::move(progress));
   EnsembleWriteSummary out;
