@@ -30,6 +30,15 @@ case "$what" in
     cd "$build"
     GUSTMC_CLI=$build/gustmc "$py" -m pytest -q -p no:cacheprovider \
       "$root/python/tests" "$root/examples/python"
+    # The editable install for development (same incremental build dir): the package then
+    # imports from the source tree and still generates.
+    "$py" -m pip install -q --no-build-isolation -e "$root" -C build-dir="$build/python-build"
+    "$py" -c "import gustmc, os, sys
+f = os.path.realpath(gustmc.__file__)
+if not f.startswith(os.path.realpath('$root/python/gustmc')): sys.exit('editable install imports ' + f)
+h = gustmc.Plan(components='w', realizations=2, length_ft=4000).generate(seed=1, realizations=range(2))
+assert h['w'].shape == (2, 1000), h['w'].shape
+print('gustmc editable install: imports', f)"
     ;;
   *)
     echo "usage: bash .ci/python.sh install|test BUILD_DIR" >&2
