@@ -106,10 +106,7 @@ int run_run(const RunArgs& a) {
     std::fprintf(stderr, "gustmc: warning: %s\n", w.c_str());
   if (!a.quiet && is_sum_of_sinusoids(config.generator.method)) {
     // Building the plan of K terms takes long for large K: the work is told before it.
-    const double terms = config.generator.terms > 0
-                             ? double(config.generator.terms)
-                             : std::floor(1.0 / config.generator.fraction + 1e-9) -
-                                   (config.generator.tail == TailPolicy::drop_last ? 1 : 0);
+    const double terms = double(sos_term_count(config));
     const double term_samples = terms * double(config.grid.samples) * double(config.realizations) *
                                 double(config.components.size());
     if (terms >= 1e4 || term_samples >= 1e13)

@@ -174,6 +174,10 @@ double target_sigma(const RunConfig& config, Component c) {
   return std::sqrt(ComponentSpectrum::make(c, config.parameters).variance());
 }
 
+int sos_term_count(const RunConfig& config) {
+  return retained_term_count(segmentation_options(config.generator));
+}
+
 std::vector<std::string> resolution_warnings(const RunConfig& config) {
   std::vector<std::string> out;
   const TurbulenceParameters& tp = config.parameters;

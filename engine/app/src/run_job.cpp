@@ -8,10 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 #include <future>
 #include <memory>
 
@@ -186,12 +184,7 @@ RunEstimate estimate_run(const RunConfig& config, const EnsembleGenerator& gener
                                                                       : config.realizations;
   const Hdf5WriterOptions wo = writer_options(config, generator, e.stored_realizations);
   const auto [chunk_rows, chunk_columns] = Hdf5EnsembleWriter::chunk_shape(wo);
-  e.threads = config.threads;
-  if (e.threads <= 0) {
-    const char* omp = std::getenv("OMP_NUM_THREADS");
-    e.threads = omp && std::atoi(omp) > 0 ? std::atoi(omp) : int(std::thread::hardware_concurrency());
-    e.threads = std::max(e.threads, 1);
-  }
+  e.threads = run_threads(config.threads);
   e.block_realizations = config.block_realizations > 0
                              ? config.block_realizations
                              : auto_block_realizations(generator, chunk_rows, config.threads);

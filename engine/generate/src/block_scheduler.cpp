@@ -23,8 +23,6 @@ namespace {
 /// component, which stays in L2 while the consumer reads it.
 constexpr std::int64_t kPieceSamples = 8192;
 
-int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -163,7 +161,7 @@ Scheduler::Scheduler(const EnsembleGenerator& generator, const EnsembleRunOption
   block_ = options.block_realizations > 0 ? options.block_realizations
                                           : auto_block_realizations(generator, 1, options.threads);
   block_ = std::min(block_, total_);
-  threads_ = resolve_threads(options.threads);
+  threads_ = run_threads(options.threads);
   g_ = realization_granule(generator);
   stats_.block_realizations = block_;
   for (Component c : generator.components()) stats_.moments.push_back({c});
@@ -474,13 +472,15 @@ EnsembleRunStats Scheduler::run() {
 
 }  // namespace
 
+int run_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+
 std::int64_t auto_block_realizations(const EnsembleGenerator& generator, std::int64_t chunk_rows,
                                      int threads, std::size_t target_bytes) {
   const std::int64_t g = realization_granule(generator);
   const std::int64_t row_bytes = generator.samples() *
                                  static_cast<std::int64_t>(generator.components().size() * sizeof(float));
   const std::int64_t min_rows = std::max<std::int64_t>(
-      2 * resolve_threads(threads) * g,
+      2 * run_threads(threads) * g,
       static_cast<std::int64_t>(target_bytes) / std::max<std::int64_t>(row_bytes, 1));
   chunk_rows = std::max<std::int64_t>(chunk_rows, 1);
   return std::max<std::int64_t>(1, (min_rows + chunk_rows - 1) / chunk_rows) * chunk_rows;

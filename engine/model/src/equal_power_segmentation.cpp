@@ -36,6 +36,10 @@ TailPolicy parse_tail_policy(std::string_view s, std::string_view field) {
   return parse_name(tail_policy_names, s, field, "tail policy");
 }
 
+int retained_term_count(const SegmentationOptions& options) {
+  return segment_count(options.fraction) - (options.tail == TailPolicy::drop_last ? 1 : 0);
+}
+
 Segmentation equal_power_segmentation(const ComponentSpectrum& spectrum,
                                       const SegmentationOptions& opt) {
   const int n = segment_count(opt.fraction);
@@ -43,7 +47,7 @@ Segmentation equal_power_segmentation(const ComponentSpectrum& spectrum,
 
   double omega_end = inf;
   double band = total;
-  int retained = n - 1;
+  const int retained = retained_term_count(opt);
   switch (opt.tail) {
     case TailPolicy::drop_last:
       break;
@@ -53,7 +57,6 @@ Segmentation equal_power_segmentation(const ComponentSpectrum& spectrum,
               "(0, inf) rad/ft (required by tail policy upper-bound)");
       omega_end = opt.omega_max_rad_per_ft;
       band = spectrum.cumulative(omega_end);
-      retained = n;
       break;
     case TailPolicy::psd_fraction: {
       require(std::isfinite(opt.psd_fraction) && opt.psd_fraction > 0 && opt.psd_fraction < 1,
@@ -69,7 +72,6 @@ Segmentation equal_power_segmentation(const ComponentSpectrum& spectrum,
           boost::math::tools::eps_tolerance<double>(52), iters);
       omega_end = 0.5 * (r.first + r.second);
       band = spectrum.cumulative(omega_end);
-      retained = n;
       break;
     }
   }

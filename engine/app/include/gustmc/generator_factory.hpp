@@ -36,6 +36,9 @@ std::optional<LoadsModel> make_loads_model(const RunConfig& config);
 /// above the Nyquist frequency pi / Dx (it aliases into the band), and Dx against the scale length
 /// L for the filter methods (Beal's discrete filters assume Dx << L).
 std::vector<std::string> resolution_warnings(const RunConfig& config);
+/// The sum-of-sinusoids terms K per component that `config.generator` asks for (generator.terms,
+/// or from generator.fraction and the tail policy), without building the plan.
+int sos_term_count(const RunConfig& config);
 
 /// The standard deviation the spectrum of `c` specifies (sqrt of its variance; rad/s for p, q, r).
 double target_sigma(const RunConfig& config, Component c);

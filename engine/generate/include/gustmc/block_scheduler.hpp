@@ -62,6 +62,9 @@ struct EnsembleRunStats {
   std::int64_t pieced_realizations = 0;  ///< generated in pieces of samples (GranuleConsumer::takes_pieces)
 };
 
+/// The threads a run asking for `threads` uses (0: OpenMP's default team size).
+int run_threads(int threads);
+
 /// Realizations per block: `chunk_rows` times the smallest multiple that gives each thread at
 /// least two granules and the block at least ~`target_bytes` (default 32 MiB) of samples.
 std::int64_t auto_block_realizations(const EnsembleGenerator& generator, std::int64_t chunk_rows,

@@ -55,6 +55,10 @@ struct Segmentation {
   std::size_t terms() const noexcept { return segments.size(); }
 };
 
+/// The number of terms K a segmentation with `options` keeps: 1/f segments, less the dropped top
+/// one with drop_last (Beal Eq. 9). Throws Error(invalid_input) for a fraction out of range.
+int retained_term_count(const SegmentationOptions& options);
+
 /// Closed-form segmentation (boundaries from the inverse cumulative power, centroids from the first
 /// moment). Throws Error(invalid_input) naming the option at fault.
 Segmentation equal_power_segmentation(const ComponentSpectrum& spectrum,
